@@ -237,7 +237,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
         with np.errstate(divide="ignore", invalid="ignore"):
             wsa[:, 7] = np.where(ws[:, C.WS_QL] > 1.0, ws[:, C.WS_YL] / ws[:, C.WS_QL], 0.0)
             wsa[:, 8] = np.where(ws[:, C.WS_QR] > 1.0, ws[:, C.WS_YR] / ws[:, C.WS_QR], 0.0)
-        dist = model.drive_s[0] - s_drive0
+        dist = model.drive_station - s_drive0
         writer.write_step(t, dist, pose, bvel, model.contacts, wsa)
         state["steps"] += 1
         np.maximum(max_aoa, np.abs(wsa[:, 2]), out=max_aoa)
@@ -285,7 +285,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
             return False
         if progress is not None and wall - state["last_prog"] > 0.2:
             state["last_prog"] = wall
-            progress({"t": t, "T": T_end, "distance": model.drive_s[0] - s_drive0, "rtf": t / max(wall, 1e-9)})
+            progress({"t": t, "T": T_end, "distance": model.drive_station - s_drive0, "rtf": t / max(wall, 1e-9)})
         return True
 
     T_end = min(T, T_track)
@@ -341,7 +341,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
         else:
             state["stop"] = "completed"
     summary = {"scenario": sc.name, "stop_reason": state["stop"], "stop_message": state["message"],
-               "simulated_time": t_end, "distance": float(model.drive_s[0] - s_drive0), "wall_time": wall,
+               "simulated_time": t_end, "distance": float(model.drive_station - s_drive0), "wall_time": wall,
                "real_time_factor": t_end / wall if wall > 0 else 0.0,
                "wall_per_simulated_second": wall / t_end if t_end > 0 else float("nan"),
                "time_step": h, "rhs_calls": model.calls,

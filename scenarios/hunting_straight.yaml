@@ -10,7 +10,7 @@ duration: 5.0
 initial_lateral_offset: 0.002
 contact:
   normal_model: hunt_crossley   # Hertz stiffness + Hunt-Crossley damping (seed 001): the rigid track has no other damping of the wheel-rail vertical mode
-  restitution: 0.5
+  hunt_crossley: {restitution: 0.5}   # e at 0.1 m/s impact velocity
   tangential_model: fastsim
   friction: 0.3
   fastsim: {nx: 10, ny: 10}

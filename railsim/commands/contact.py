@@ -7,11 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from railsim.config.contact import ContactCase, GeometryConfig, tangential_options
+from railsim.config.contact import ContactCase, GeometryConfig, model_options
 from railsim.contact import layout as L
 from railsim.contact.geometry import WheelsetGeometry, equivalent_conicity, equivalent_conicity_harmonic
 from railsim.contact.hertz import ellipke
-from railsim.contact.models import ContactChain, Material, curvatures_from_semi_axes
+from railsim.contact.models import Material, curvatures_from_semi_axes
+from railsim.contact.search import P_PROMINENCE as L_PROM
 from railsim.errors import RailsimInputError
 
 COLUMNS = [  # name, key in the static table, scale to the unit in the name
@@ -154,42 +155,166 @@ def plot_geometry(geo, tab, summary, cfg, path):
     plt.close(fig)
 
 
+def _quadric_contact(A: float, B: float, delta: float, nsamp: int):
+    """Contact row and region of two quadric surfaces (curvature sums A, B [1/m]) at approach delta [m].
+
+    The rail is the plane z = 0 (straight along x), the wheel the paraboloid
+    z = -delta + B y^2 across the lateral plane with curvature 2A in the rolling
+    direction; the region spans the rigid overlap |y| <= sqrt(delta / B). The
+    same rows the search gives for a real contact, so every normal model runs
+    on it through the dynamics' kernel.
+    """
+    out = np.zeros((2, L.MAXC, L.NF))
+    reg = np.zeros((2, L.MAXC, L.MAXS_REGION + 1, L.NRG))
+    R = 1.0 / (2.0 * A)
+    o = out[0, 0]
+    o[L.ACTIVE] = 1.0
+    o[L.R_ROLL] = R
+    o[L.KWX], o[L.KWY] = 2.0 * A, 2.0 * B
+    o[L.GAP] = o[L.GAP_V] = -delta
+    o[L.DELTA] = delta
+    o[L.NZ] = 1.0
+    o[L.T1X] = 1.0
+    o[L.T2Y] = 1.0
+    o[L.RZ] = -(R - delta)
+    yh = math.sqrt(delta / B)
+    ys = np.linspace(-yh, yh, nsamp)
+    H = reg[0, 0]
+    H[0, L.RH_N] = nsamp
+    H[0, L.RH_YW_LO], H[0, L.RH_YW_HI] = -yh, yh
+    H[0, L.RH_Y_LO], H[0, L.RH_Y_HI] = -yh, yh
+    H[0, L.RH_NB_LO] = H[0, L.RH_NB_HI] = -1
+    H[0, L.RH_DMAX] = delta
+    H[0, L.RH_IMAX] = nsamp // 2 + 1
+    S = H[1:nsamp + 1]
+    S[:, L.RG_YW] = ys
+    S[:, L.RG_WY] = ys
+    S[:, L.RG_WZ] = -delta + B * ys**2
+    S[:, L.RG_WSL] = 2.0 * B * ys
+    S[:, L.RG_GAP] = S[:, L.RG_WZ]
+    S[:, L.RG_SW] = ys
+    S[:, L.RG_SR] = ys
+    S[:, L.RG_KWX] = 2.0 * A
+    S[:, L.RG_KWY] = 2.0 * B
+    S[:, L.RG_R] = R
+    S[:, L.RG_WYC] = ys
+    S[:, L.RG_WZC] = S[:, L.RG_WZ] - (R - delta)
+    return out, reg
+
+
+def _contact_rows(o, strips_wheel, c) -> dict:
+    """One contact row as a dict in SI units (with its strips, if any)."""
+    d = {L.FIELD_NAMES[f]: float(o[f]) for f in sorted(L.FIELD_NAMES)}
+    d["area"] = math.pi * o[L.A] * o[L.B]
+    n = int(o[L.NSTRIP])
+    if n:
+        S = strips_wheel[L.STRIP0[c]:L.STRIP0[c] + n]
+        d["strips"] = {name: S[:, f].tolist() for f, name in L.STRIP_FIELD_NAMES.items()}
+    return d
+
+
 def solve_case(case: ContactCase, file: str | None = None) -> dict:
-    """Solve one contact problem; returns a flat dict in SI units."""
+    """Solve one contact problem through the dynamics' kernel; returns a flat dict in SI units.
+
+    The normal problem is posed by the approach or by the normal force (then the
+    approach is found by the secant method on the kernel's force); the creepages
+    are given. For a profile geometry every contact of the chosen wheel is solved
+    (``contacts``); the flat keys describe the one carrying the largest force. The
+    static problem has no penetration velocity, so no damping is applied.
+    """
+    from railsim.contact.engine import contact_forces, work_size
+    from railsim.contact.registry import NORMAL_MODELS, ModelTables, model_params
+
     mat = Material(E=case.material.youngs_modulus, nu=case.material.nu)
+    mp = model_params(mat, case.friction, case.normal_model, case.tangential_model,
+                      model_options(case, case.normal_model), model_options(case, case.tangential_model))
+    spec = NORMAL_MODELS[case.normal_model]
+    nsamp = int(mp[L.M_NSAMP]) if spec.region else 41
+    tables = ModelTables.shared()
     g = case.geometry
     extra = {}
-    if g.type == "curvatures":
-        A, B = g.A, g.B
-    elif g.type == "semi_axes":
-        if case.normal_force is not None:
-            N = case.normal_force
-        else:  # the approach fixes the force for a given ellipse: delta = 3 N K(e) / (2 pi major E*)
-            major, minor = max(g.a, g.b), min(g.a, g.b)
-            K, _ = ellipke(1 - (minor / major) ** 2)
-            N = 2 * math.pi * major * mat.E_star * case.approach / (3 * K)
-        A, B = curvatures_from_semi_axes(g.a, g.b, mat, N)
+    k = 0
+    if g.type in ("curvatures", "semi_axes"):
+        if g.type == "curvatures":
+            A, B = g.A, g.B
+        else:
+            if case.normal_force is not None:
+                N = case.normal_force
+            else:  # the approach fixes the force for a given ellipse: delta = 3 N K(e) / (2 pi major E*)
+                major, minor = max(g.a, g.b), min(g.a, g.b)
+                K, _ = ellipke(1 - (minor / major) ** 2)
+                N = 2 * math.pi * major * mat.E_star * case.approach / (3 * K)
+            A, B = curvatures_from_semi_axes(g.a, g.b, mat, N)
+        extra = {"A": A, "B": B}
+
+        def rows(delta):
+            return (*_quadric_contact(A, B, delta, nsamp), 1.0 / (2.0 * A) - delta, 2e-6)
     else:
         geo = build_geometry(g, file, prefix="geometry.")
-        z, roll, out = geo.rest(g.lateral_shift_mm / 1e3, g.yaw_mrad / 1e3)
+        y0, yaw = g.lateral_shift_mm / 1e3, g.yaw_mrad / 1e3
+        z0, roll, out0 = geo.rest(y0, yaw)
         k = 0 if g.side == "left" else 1
-        c = out[k, 0]
-        A = 0.5 * (c[L.KWX] + c[L.KRX])
-        B = 0.5 * (c[L.KWY] + c[L.KRY])
-        extra = {"contact_angle": float(c[L.GAMMA]), "rolling_radius": float(c[L.R_ROLL]),
-                 "y_wheel": float(c[L.Y_W]), "y_rail": float(c[L.Y_R]), "x_lead": float(c[L.X]),
-                 "wheelset_roll": float(roll), "wheelset_z": float(z)}
-        if B <= 0 or A <= 0:
-            raise RailsimInputError(
-                f"the contact at this position is conformal (curvature sums A = {A:.3g}, B = {B:.3g} 1/m): "
-                "Hertz does not apply", file=file, field="geometry")
-        # the same guard as the dynamics kernel (railsim.contact.engine, M_BMIN)
-        extra["curvature_clamped"] = bool(A < 0.1 or B < 0.1)
-        A, B = max(A, 0.1), max(B, 0.1)
-    opts = tangential_options(case.tangential_model, case.fastsim, case.polach)
-    chain = ContactChain(case.normal_model, case.tangential_model, tangential_options=opts)
-    res = chain.solve(A, B, mat, N=case.normal_force, delta=case.approach, xi=case.creepage.xi,
-                      eta=case.creepage.eta, phi=case.creepage.phi, mu=case.friction, V=case.speed)
+        gam = out0[k, 0, L.GAMMA]
+        extra = {"wheelset_roll": float(roll), "wheelset_z_rest": float(z0)}
+
+        def rows(delta):
+            # lower the wheelset so that the chosen wheel's deepest point penetrates by delta
+            z = z0 - delta / max(math.cos(gam), 0.2)
+            out, reg = geo.new_output(), geo.new_regions()
+            from railsim.contact.search import search_wheelset
+
+            search_wheelset(np.array([y0, z, roll, yaw]), geo.wtab, geo.rtab, geo.params, out, reg,
+                            nsamp if spec.region else 0, geo.work)
+            return out, reg, z, geo.params[L_PROM]
+    work = np.zeros(work_size(2000))
+
+    def solve(delta):
+        out, reg, cz, pmin = rows(delta)
+        for c in range(L.MAXC):
+            out[k, c, L.XI], out[k, c, L.ETA], out[k, c, L.PHI] = (case.creepage.xi, case.creepage.eta,
+                                                                    case.creepage.phi)
+        strips = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
+        contact_forces(cz, np.zeros(6), case.speed, pmin, mp, *tables.args(), out, reg, strips, work, True)
+        return out, strips, float(out[k, :, L.FN][out[k, :, L.ACTIVE] > 0].sum())
+
+    if case.approach is not None:
+        delta = case.approach
+        out, strips, Ntot = solve(delta)
+    else:
+        target = case.normal_force
+        # secant on delta^1.5 ~ N (Hertz-like growth), started from Hertz's approach
+        d0 = 1e-5
+        _, _, n0 = solve(d0)
+        if n0 <= 0:
+            raise RailsimInputError("no contact force at a small approach: the wheel does not touch the rail here",
+                                    file=file, field="geometry")
+        d1 = d0 * (target / n0) ** (2.0 / 3.0)
+        for _ in range(40):
+            out, strips, n1 = solve(d1)
+            if abs(n1 - target) <= 1e-9 * target:
+                break
+            x0, x1 = n0 ** (2.0 / 3.0), n1 ** (2.0 / 3.0)
+            d2 = d1 + (target ** (2.0 / 3.0) - x1) * (d1 - d0) / (x1 - x0) if x1 != x0 else d1
+            d0, n0, d1 = d1, n1, max(d2, 1e-9)
+        delta = d1
+        out, strips, Ntot = solve(delta)
+    active = [c for c in range(L.MAXC) if out[k, c, L.ACTIVE] > 0]
+    if not active:
+        raise RailsimInputError("the wheel does not touch the rail at this position", file=file, field="geometry")
+    contacts = [_contact_rows(out[k, c], strips[k], c) | {"slot": c} for c in active]
+    main = max(contacts, key=lambda d: d["normal_force"])
+    res = {"a": main["a"], "b": main["b"], "p_max": main["p_max"], "approach": float(delta),
+           "area": main["area"], "N": main["normal_force"], "N_total": Ntot,
+           "Fx": main["Fx"], "Fy": main["Fy"], "Mz": main["Mz"],
+           "normal_model": case.normal_model, "tangential_model": case.tangential_model,
+           "xi": case.creepage.xi, "eta": case.creepage.eta, "phi": case.creepage.phi, "mu": case.friction,
+           "n_contacts": len(contacts), "n_strips": int(main["n_strips"])}
+    if g.type == "profiles":
+        res.update({"contact_angle": main["contact_angle"], "rolling_radius": main["rolling_radius"],
+                    "y_wheel": main["y_wheel"], "y_rail": main["y_rail"], "x_lead": main["x"]})
+        res["contacts"] = contacts
+    elif "strips" in main:
+        res["strips"] = main["strips"]
     res.update(extra)
     res["E"] = mat.E
     res["G"] = mat.G

@@ -11,9 +11,11 @@ import re
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, create_model, field_validator, model_validator
 
 from railsim.config.base import StrictModel
+from railsim.contact.registry import (FastsimOptions, NormalName, PolachOptions,  # noqa: F401 (re-exported)
+                                      TangentialName, options_fields)
 
 
 def parse_inclination(v) -> float:
@@ -108,29 +110,17 @@ class Creepage(StrictModel):
     phi: float = Field(0.0, description="spin creepage [1/m]")
 
 
-class FastsimOptions(StrictModel):
-    nx: int = Field(20, ge=2, le=400)
-    ny: int = Field(20, ge=2, le=400)
-    elliptic_bound: bool = False
+def model_options(cfg, name: str):
+    """The options block of model ``name`` in a configuration (None when the model has none)."""
+    return getattr(cfg, name, None)
 
 
-class PolachOptions(StrictModel):
-    kA: float = Field(1.0, gt=0.0, le=1.0, description="reduction factor in the adhesion area")
-    kS: float = Field(1.0, gt=0.0, le=1.0, description="reduction factor in the slip area")
-    A: float = Field(1.0, gt=0.0, le=1.0, description="ratio of friction at infinite slip velocity to mu0")
-    B: float = Field(0.0, ge=0.0, description="coefficient of exponential friction decrease [s/m]")
+#: option blocks of every model, one field per model name (from the registry)
+ContactModelOptions = create_model("ContactModelOptions", __base__=StrictModel,
+                                   **options_fields("normal"), **options_fields("tangential"))
 
 
-def tangential_options(model: str, fastsim: "FastsimOptions", polach: "PolachOptions") -> dict:
-    """Keyword options of the chosen tangential model (FASTSIM grid or Polach factors)."""
-    if model == "fastsim":
-        return fastsim.model_dump()
-    if model == "polach":
-        return polach.model_dump()
-    return {}
-
-
-class ContactCase(StrictModel):
+class ContactCase(ContactModelOptions):
     """One wheel-rail contact problem (``railsim contact solve``), SI units."""
 
     geometry: Annotated[Union[CurvatureGeometry, SemiAxesGeometry, ProfileGeometry],
@@ -141,10 +131,8 @@ class ContactCase(StrictModel):
     creepage: Creepage = Creepage()
     friction: float = Field(0.3, gt=0.0, le=2.0, description="friction coefficient mu")
     speed: float = Field(20.0, gt=0.0, description="rolling speed [m/s] (Polach's falling friction)")
-    normal_model: Literal["hertz", "hunt_crossley"] = "hertz"
-    tangential_model: Literal["kalker_linear", "fastsim", "polach"] = "fastsim"
-    fastsim: FastsimOptions = FastsimOptions()
-    polach: PolachOptions = PolachOptions()
+    normal_model: NormalName = Field("hertz", description="normal model (railsim.contact.registry)")
+    tangential_model: TangentialName = Field("fastsim", description="tangential model (railsim.contact.registry)")
 
     @model_validator(mode="after")
     def _force_or_approach(self):

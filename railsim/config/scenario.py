@@ -8,7 +8,8 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from railsim.config.base import StrictModel, load_model
-from railsim.config.contact import FastsimOptions, MaterialConfig, PolachOptions
+from railsim.config.contact import ContactModelOptions, MaterialConfig
+from railsim.contact.registry import FastsimOptions, NormalName, TangentialName
 
 
 class Speed(StrictModel):
@@ -44,14 +45,15 @@ class Stop(StrictModel):
     max_yq: float = Field(3.0, gt=0.0, description="stop when a wheel's Y/Q exceeds this (sustained over 2 m)")
 
 
-class Contact(StrictModel):
-    normal_model: Literal["hertz", "hunt_crossley"] = "hunt_crossley"
-    tangential_model: Literal["kalker_linear", "fastsim", "polach"] = "fastsim"
+class Contact(ContactModelOptions):
+    """Contact models by name (railsim.contact.registry) with one options block per model."""
+
+    normal_model: NormalName = Field("hunt_crossley", description="normal model (railsim.contact.registry)")
+    tangential_model: TangentialName = Field("fastsim", description="tangential model (railsim.contact.registry)")
     friction: float = Field(0.3, gt=0.0, le=1.5)
     material: MaterialConfig = MaterialConfig()
-    restitution: float = Field(0.5, gt=0.0, le=1.0, description="Hunt-Crossley restitution coefficient at 0.1 m/s impact velocity")
-    fastsim: FastsimOptions = FastsimOptions(nx=10, ny=10)
-    polach: PolachOptions = PolachOptions()
+    fastsim: FastsimOptions = Field(default_factory=lambda: FastsimOptions(nx=10, ny=10),
+                                    description="options of 'fastsim' (10 x 10 cells by default in the dynamics)")
 
 
 class ScenarioConfig(StrictModel):

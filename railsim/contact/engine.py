@@ -1,57 +1,62 @@
 """Per-wheelset contact evaluation: search, normal model and creep model in one kernel.
 
-This is the function the vehicle simulation calls at every right-hand-side
-evaluation for every wheelset. It allocates nothing: geometry tables,
-Kalker's coefficient table, the model parameters and the result array are
-prepared once by :class:`railsim.contact.geometry.WheelsetGeometry` and
-:func:`model_params`.
+:func:`evaluate_wheelset` is what the vehicle simulation calls at every
+right-hand-side evaluation for every wheelset, and :func:`contact_forces` is
+the part after the search, which ``railsim contact solve`` calls too: what the
+command prints is what the vehicle feels. Nothing is allocated: the geometry
+(:class:`railsim.contact.geometry.WheelsetGeometry`), the tables
+(:class:`railsim.contact.registry.ModelTables`), the model parameter vector
+(:func:`railsim.contact.registry.model_params`) and the result buffers are
+prepared once.
+
+Inputs in a few containers
+    geometry ``wtab, rtab, gp`` (wheel tables, rail tables, every scalar of the
+    placement and the tables); models ``mp`` (codes and options, layout
+    ``M_*``) and the tables ``kcoef`` (Kalker), ``htab`` (Hertz unit
+    solution), ``stab`` (strip influence integrals); results ``out`` (contact
+    rows), ``reg`` (regions), ``strips`` (patch strips); scratch ``work``.
+
+Models (codes in :mod:`railsim.contact.layout`)
+    * point models on the deepest point of each contact: Hertz (elastic
+      penalty), Hunt-Crossley (Hertz stiffness and damping);
+    * region models on the interpenetration region: Kik-Piotrowski, KPEC
+      (:mod:`~railsim.contact.kik_piotrowski`), the curved patch of seed 000
+      (:mod:`~railsim.contact.curved_patch`). Kik-Piotrowski and KPEC are
+      damped like Hunt-Crossley (the same factor 1 + 1.5 (1 - e) ddelta/v_ref
+      on their elastic force), the curved patch by seed 000's eqs. 10-11;
+    * creep: Kalker linear and Polach on the (equivalent) ellipse; FASTSIM on
+      the ellipse for point models and strip by strip on the patch for region
+      models (:func:`railsim.contact.fastsim.fastsim_strips`, flexibilities of
+      the equivalent ellipse).
 """
 
 from __future__ import annotations
 
-import numpy as np
+import math
+
 from numba import njit
 
 from railsim.contact import layout as L
 from railsim.contact.creepage import creep_speed
-from railsim.contact.fastsim import fastsim
+from railsim.contact.curved_patch import curved_patch_wheel, damping_factor
+from railsim.contact.fastsim import fastsim, fastsim_flexibilities, fastsim_strips
 from railsim.contact.hertz import hertz_unit_tabulated, hunt_crossley
 from railsim.contact.kalker import kalker_coeffs, kalker_linear
+from railsim.contact.kik_piotrowski import kik_piotrowski_wheel
 from railsim.contact.polach import polach
-from railsim.contact.search import search_wheelset
+from railsim.contact.search import P_PROMINENCE, search_wheelset
 
-# model parameter vector
-M_ESTAR, M_G, M_NU, M_MU = 0, 1, 2, 3
-M_NORMAL = 4  # 0 hertz (elastic penalty), 1 hunt_crossley
-M_RESTITUTION, M_VREF = 5, 6
-M_TANGENTIAL = 7  # 0 kalker_linear, 1 fastsim, 2 polach
-M_NX, M_NY, M_ELLIPTIC = 8, 9, 10
-M_KA, M_KS, M_PA, M_PB = 11, 12, 13, 14
-M_BMIN = 15  # smallest lateral curvature sum used by Hertz [1/m] (conformal contact guard)
-NM = 16
-
-NORMAL_CODES = {"hertz": 0, "hunt_crossley": 1}
-TANGENTIAL_CODES = {"kalker_linear": 0, "fastsim": 1, "polach": 2}
+#: scratch floats the models use at the end of ``work`` (the search uses its start)
+WORK_MODELS = 3000
 
 
-def model_params(material, mu=0.3, normal="hertz", tangential="fastsim", restitution=0.9,
-                 v_ref=0.1, nx=20, ny=20, elliptic_bound=False, kA=1.0, kS=1.0, A=1.0, B=0.0,
-                 b_min=0.1):
-    """Pack the model choice and constants into the kernel's parameter vector."""
-    p = np.zeros(NM)
-    p[M_ESTAR], p[M_G], p[M_NU], p[M_MU] = material.E_star, material.G, material.nu, mu
-    p[M_NORMAL] = NORMAL_CODES[normal]
-    p[M_RESTITUTION], p[M_VREF] = restitution, v_ref
-    p[M_TANGENTIAL] = TANGENTIAL_CODES[tangential]
-    p[M_NX], p[M_NY], p[M_ELLIPTIC] = nx, ny, 1.0 if elliptic_bound else 0.0
-    p[M_KA], p[M_KS], p[M_PA], p[M_PB] = kA, kS, A, B
-    p[M_BMIN] = b_min
-    return p
+def work_size(n_wheel_rows: int) -> int:
+    """Length of the ``work`` buffer for wheel tables of ``n_wheel_rows`` rows."""
+    return int(n_wheel_rows) + WORK_MODELS
 
 
 @njit(cache=True)
-def evaluate_wheelset(pose, vel, V, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gparams, mparams,
-                      kcoef, out, work):
+def evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kcoef, htab, stab, out, reg, strips, work):
     """Contacts and contact forces of one wheelset.
 
     Parameters
@@ -63,88 +68,213 @@ def evaluate_wheelset(pose, vel, V, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gpar
         the track frame [m/s, rad/s]; the rails are at rest.
     V : float
         Rolling (forward) speed used to normalise the creepages [m/s].
-    wtab ... gparams
-        Geometry tables (:meth:`WheelsetGeometry.kernel_args`).
-    mparams : ndarray (NM,)
-        Model parameters (:func:`model_params`).
-    kcoef : ndarray
-        Kalker coefficient table (:func:`railsim.contact.kalker.load_kalker_table`).
+    wtab, rtab, gp : ndarray
+        Geometry (:meth:`WheelsetGeometry.kernel_args`).
+    mp : ndarray (NM,)
+        Model codes and parameters (:func:`railsim.contact.registry.model_params`).
+    kcoef, htab, stab : ndarray
+        Kalker coefficients, Hertz unit table, strip influence table.
     out : ndarray (2, MAXC, NF)
         Contact results, forces included (:mod:`railsim.contact.layout`).
+    reg : ndarray (2, MAXC, MAXS_REGION + 1, NRG)
+        Interpenetration regions (filled when the normal model needs them).
+    strips : ndarray (2, NSTRIPS_WHEEL, NSP)
+        Patch strips of the region models.
     work : ndarray
-        Scratch buffer of the search.
+        Scratch (:func:`work_size`).
 
     Returns
     -------
     int
         Search status bits (``layout.ST_*``).
     """
-    status = search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gparams, out, work)
-    Es = mparams[M_ESTAR]
-    G = mparams[M_G]
-    nu = mparams[M_NU]
-    mu = mparams[M_MU]
-    tcode = int(mparams[M_TANGENTIAL])
-    ncode = int(mparams[M_NORMAL])
-    bmin = mparams[M_BMIN]
+    nsamp = int(mp[L.M_NSAMP]) if mp[L.M_REGIONS] > 0.5 else 0
+    status = search_wheelset(pose, wtab, rtab, gp, out, reg, nsamp, work)
+    contact_forces(pose[1], vel, V, gp[P_PROMINENCE], mp, kcoef, htab, stab, out, reg, strips, work, False)
+    return status
+
+
+@njit(cache=True)
+def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, work, given_creepage):
+    """Normal and tangential models on the contacts found by the search.
+
+    ``cz`` is the wheelset centre's height (track frame) [m]; the lateral
+    position is implied by the rows (``Y - RY``). With ``given_creepage`` the
+    creepages are read from the rows (``XI, ETA, PHI``) and the penetration
+    velocity is zero (``railsim contact solve``); otherwise both come from the
+    wheelset velocity ``vel`` (track frame, centre velocity and angular
+    velocity).
+    """
+    Es = mp[L.M_ESTAR]
+    E = mp[L.M_E]
+    G = mp[L.M_G]
+    nu = mp[L.M_NU]
+    mu = mp[L.M_MU]
+    tcode = int(mp[L.M_TANGENTIAL])
+    ncode = int(mp[L.M_NORMAL])
+    bmin = mp[L.M_BMIN]
+    n0 = L.M_N0
+    t0 = L.M_T0
     Ve = creep_speed(V)
     vx, vy, vz = vel[0], vel[1], vel[2]
     wx, wy, wz = vel[3], vel[4], vel[5]
+    mw = work[work.shape[0] - WORK_MODELS:]
+    # region models: patches of each wheel (elastic force, strips, equivalent ellipse)
+    if ncode >= L.N_KIK_PIOTROWSKI:
+        for k in range(2):
+            cy = 0.0
+            for c in range(L.MAXC):
+                if out[k, c, L.ACTIVE] != 0.0:
+                    cy = out[k, c, L.Y] - out[k, c, L.RY]
+                    break
+            if ncode == L.N_CURVED_PATCH:
+                curved_patch_wheel(k, out, reg, strips, E, nu, mp[n0 + 2], int(mp[n0 + 3]), p_min, cy, cz,
+                                   stab, mw)
+            else:
+                kik_piotrowski_wheel(k, out, reg, strips, E, nu, mp[n0 + 2], int(mp[n0 + 3]),
+                                     ncode == L.N_KPEC, bmin, p_min, cy, cz, stab, htab, mw)
+    sg = 1.0 if V >= 0.0 else -1.0
     for k in range(2):
         for c in range(L.MAXC):
             o = out[k, c]
             if o[L.ACTIVE] == 0.0:
                 continue
-            A = 0.5 * (o[L.KWX] + o[L.KRX])
-            B = 0.5 * (o[L.KWY] + o[L.KRY])
-            if A < bmin:
-                A = bmin
-            if B < bmin:
-                B = bmin  # conformal or concave: Hertz does not apply; keep a finite patch
             delta = o[L.DELTA]
-            a1, b1, p1, d1 = hertz_unit_tabulated(A, B, Es)
-            N = (delta / d1) ** 1.5
-            s3 = N ** (1.0 / 3.0)
-            a = a1 * s3
-            b = b1 * s3
+            d1 = 1.0
+            if ncode < L.N_KIK_PIOTROWSKI:
+                A = 0.5 * (o[L.KWX] + o[L.KRX])
+                B = 0.5 * (o[L.KWY] + o[L.KRY])
+                if A < bmin:
+                    A = bmin
+                if B < bmin:
+                    B = bmin  # conformal or concave: Hertz does not apply; keep a finite patch
+                a1, b1, p1, d1 = hertz_unit_tabulated(A, B, Es, htab)
+                N = (delta / d1) ** 1.5
+                s3 = N ** (1.0 / 3.0)
+                a = a1 * s3
+                b = b1 * s3
+                o[L.PMAX] = p1 * s3
+                o[L.NSTRIP] = 0.0
+            else:
+                N = o[L.FN]
+                a = o[L.A]
+                b = o[L.B]
+            nx_, ny_, nz_ = o[L.NX], o[L.NY], o[L.NZ]
             # material velocity of the wheel at the contact point
             rx, ry, rz = o[L.RX], o[L.RY], o[L.RZ]
-            ux = vx + wy * rz - wz * ry
-            uy = vy + wz * rx - wx * rz
-            uz = vz + wx * ry - wy * rx
-            nx_, ny_, nz_ = o[L.NX], o[L.NY], o[L.NZ]
-            if ncode == 1:
-                ddot = -(ux * nx_ + uy * ny_ + uz * nz_)
-                K = d1 ** -1.5
-                N = hunt_crossley(delta, ddot, K, mparams[M_RESTITUTION], mparams[M_VREF])
-            xi = (ux * o[L.T1X] + uy * o[L.T1Y] + uz * o[L.T1Z]) / Ve
-            eta = (ux * o[L.T2X] + uy * o[L.T2Y] + uz * o[L.T2Z]) / Ve
-            phi = (wx * nx_ + wy * ny_ + wz * nz_) / Ve
-            c11, c22, c23, c33 = kalker_coeffs(a, b, nu, kcoef)
-            # the creep models assume the patch's leading edge at +a along t1: running
-            # backwards (V < 0) they are applied in the contact frame turned by pi about n
-            # (t1, t2 -> -t1, -t2) and their forces turned back
-            sg = 1.0 if V >= 0.0 else -1.0
-            xm = sg * xi
-            em = sg * eta
-            if tcode == 0:
-                fx, fy, mz = kalker_linear(a, b, G, c11, c22, c23, c33, xm, em, phi)
-            elif tcode == 1:
-                fx, fy, mz = fastsim(a, b, G, c11, c22, c23, mu, N, xm, em, phi,
-                                     int(mparams[M_NX]), int(mparams[M_NY]), mparams[M_ELLIPTIC] > 0.5)
+            if given_creepage:
+                xi = o[L.XI]
+                eta = o[L.ETA]
+                phi = o[L.PHI]
+                ddot = 0.0
             else:
-                fx, fy, mz = polach(a, b, G, c11, c22, c23, mu, N, xm, em, phi, V,
-                                    mparams[M_KA], mparams[M_KS], mparams[M_PA], mparams[M_PB], c33)
-            fx *= sg
-            fy *= sg
+                ux = vx + wy * rz - wz * ry
+                uy = vy + wz * rx - wx * rz
+                uz = vz + wx * ry - wy * rx
+                ddot = -(ux * nx_ + uy * ny_ + uz * nz_)
+                xi = (ux * o[L.T1X] + uy * o[L.T1Y] + uz * o[L.T1Z]) / Ve
+                eta = (ux * o[L.T2X] + uy * o[L.T2Y] + uz * o[L.T2Z]) / Ve
+                phi = (wx * nx_ + wy * ny_ + wz * nz_) / Ve
+            # damping of the normal force
+            fac = 1.0
+            if ncode == L.N_HUNT_CROSSLEY:
+                N = hunt_crossley(delta, ddot, d1 ** -1.5, mp[n0], mp[n0 + 1])
+            elif ncode == L.N_KIK_PIOTROWSKI or ncode == L.N_KPEC:
+                fac = 1.0 + 1.5 * (1.0 - mp[n0]) * ddot / mp[n0 + 1]
+                if fac < 0.0:
+                    fac = 0.0
+            elif ncode == L.N_CURVED_PATCH:
+                fac = damping_factor(ddot, mp[n0], mp[n0 + 1])
+            ns = int(o[L.NSTRIP])
+            if fac != 1.0:
+                N *= fac
+                S = strips[k, L.STRIP0[c]:L.STRIP0[c] + ns]
+                for j in range(ns):
+                    S[j, L.SP_FN] *= fac
+                    S[j, L.SP_P0] *= fac
+            fx = 0.0
+            fy = 0.0
+            mz = 0.0
+            if N > 0.0 and a > 0.0 and b > 0.0:
+                c11, c22, c23, c33 = kalker_coeffs(a, b, nu, kcoef)
+                # the creep models assume the patch's leading edge at +a along t1: running
+                # backwards (V < 0) they are applied in the contact frame turned by pi about n
+                # (t1, t2 -> -t1, -t2) and their forces turned back
+                xm = sg * xi
+                em = sg * eta
+                if tcode == L.T_FASTSIM and ns > 0:
+                    fx, fy, mz = _fastsim_patch(k, c, o, strips, ns, G, a, b, c11, c22, c23, mu, xm, em, phi,
+                                                sg, int(mp[t0]), vel, Ve, given_creepage, mw)
+                elif tcode == L.T_KALKER_LINEAR:
+                    fx, fy, mz = kalker_linear(a, b, G, c11, c22, c23, c33, xm, em, phi)
+                elif tcode == L.T_FASTSIM:
+                    fx, fy, mz = fastsim(a, b, G, c11, c22, c23, mu, N, xm, em, phi,
+                                         int(mp[t0]), int(mp[t0 + 1]), mp[t0 + 2] > 0.5)
+                else:
+                    fx, fy, mz = polach(a, b, G, c11, c22, c23, mu, N, xm, em, phi, V,
+                                        mp[t0], mp[t0 + 1], mp[t0 + 2], mp[t0 + 3], c33)
+                fx *= sg
+                fy *= sg
             o[L.FN] = N
             o[L.A] = a
             o[L.B] = b
-            o[L.PMAX] = p1 * s3
             o[L.XI] = xi
             o[L.ETA] = eta
             o[L.PHI] = phi
             o[L.FX] = fx
             o[L.FY] = fy
             o[L.MZ] = mz
-    return status
+
+
+@njit(cache=True)
+def _fastsim_patch(k, c, o, strips, ns, G, a, b, c11, c22, c23, mu, xi, eta, phi, sg, nx, vel, Ve,
+                   given_creepage, mw):
+    """FASTSIM strip by strip on a region model's patch (contact frame of the resultant).
+
+    Lateral strip positions are their offsets from the contact point along t2
+    (times ``sg``: the frame turned by pi when running backwards). The extra
+    longitudinal creepage of each strip, dxi = xi_j - xi + phi y_j, is the part
+    of the rigid slip at the strip that a flat patch's spin does not give (the
+    rolling radius and normal varying across a curved patch); zero with given
+    creepages. Strip forces go to SP_FX, SP_FY; the spin moment includes the
+    strips' lead (x_c) from yaw.
+    """
+    S = strips[k, L.STRIP0[c]:L.STRIP0[c] + ns]
+    M = L.MAXSTRIP
+    y = mw[0:M]
+    w = mw[M:2 * M]
+    xl = mw[2 * M:3 * M]
+    p0 = mw[3 * M:4 * M]
+    dxi = mw[4 * M:5 * M]
+    fxs = mw[5 * M:6 * M]
+    fys = mw[6 * M:7 * M]
+    t2y, t2z = o[L.T2Y], o[L.T2Z]
+    py, pz = o[L.Y], o[L.Z]
+    vx, vy, vz = vel[0], vel[1], vel[2]
+    wx, wy, wz = vel[3], vel[4], vel[5]
+    cyc = o[L.Y] - o[L.RY]
+    czc = o[L.Z] - o[L.RZ]
+    for j in range(ns):
+        Sj = S[j]
+        yj = (Sj[L.SP_PY] - py) * t2y + (Sj[L.SP_PZ] - pz) * t2z
+        y[j] = sg * yj
+        w[j] = Sj[L.SP_W]
+        xl[j] = Sj[L.SP_XL]
+        p0[j] = Sj[L.SP_P0]
+        if given_creepage:
+            dxi[j] = 0.0
+        else:
+            rx = Sj[L.SP_XC]
+            ry = Sj[L.SP_PY] - cyc
+            rz = Sj[L.SP_PZ] - czc
+            ux = vx + wy * rz - wz * ry
+            xij = sg * ux / Ve
+            dxi[j] = xij - xi + phi * y[j]
+    l1, l2, l3 = fastsim_flexibilities(a, b, G, c11, c22, c23)
+    fx, fy, mz = fastsim_strips(ns, y, w, xl, p0, xi, eta, phi, dxi, l1, l2, l3, mu, nx, fxs, fys)
+    x0 = o[L.X]
+    for j in range(ns):
+        S[j, L.SP_FX] = sg * fxs[j]
+        S[j, L.SP_FY] = sg * fys[j]
+        mz += sg * (S[j, L.SP_XC] - x0) * fys[j]
+    return fx, fy, mz

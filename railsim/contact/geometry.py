@@ -17,7 +17,7 @@ from numba import njit
 
 from railsim.contact import layout as L
 from railsim.contact.search import NP, P_DTC, P_HALF_GAUGE, P_PROMINENCE, P_R0, P_RAIL_BETA, \
-    P_RAIL_YG, P_RAIL_ZTOP, P_STRIDE, search_wheelset
+    P_RAIL_YG, P_RAIL_ZTOP, P_RDY, P_RN, P_RY0, P_STRIDE, P_WDY, P_WN, P_WY0, search_wheelset
 from railsim.errors import ProfileError
 from railsim.profiles import PRE_INCLINED, Profile, load_profile
 
@@ -135,6 +135,12 @@ class WheelsetGeometry:
             p[P_RAIL_ZTOP + k] = pl.z_top
         p[P_STRIDE] = stride
         p[P_PROMINENCE] = prominence
+        p[P_WY0:P_WY0 + 2] = self.wy0
+        p[P_WDY:P_WDY + 2] = self.wdy
+        p[P_WN:P_WN + 2] = self.wn
+        p[P_RY0:P_RY0 + 2] = self.ry0
+        p[P_RDY:P_RDY + 2] = self.rdy
+        p[P_RN:P_RN + 2] = self.rn
         self.params = p
         self.tape_circle_half_distance = dtc
         self.work = np.zeros(nw)
@@ -180,22 +186,54 @@ class WheelsetGeometry:
         """A zeroed contact result array (2, MAXC, NF)."""
         return np.zeros((2, L.MAXC, L.NF))
 
-    def search(self, y=0.0, z=None, roll=0.0, yaw=0.0, out=None):
+    @staticmethod
+    def new_regions():
+        """A zeroed region array (2, MAXC, MAXS_REGION + 1, NRG)."""
+        return np.zeros((2, L.MAXC, L.MAXS_REGION + 1, L.NRG))
+
+    def search(self, y=0.0, z=None, roll=0.0, yaw=0.0, out=None, regions=None, nsamp=0):
         """Run the contact search at one pose; returns ``(out, status)``.
 
         ``z`` is the axle height above the top-of-rail plane [m] (default ``r0``).
+        With ``nsamp > 0`` the interpenetration regions are sampled into ``regions``
+        (:meth:`new_regions`).
         """
         if out is None:
             out = self.new_output()
+        if regions is None:
+            regions = self.new_regions() if nsamp > 0 else np.zeros((2, L.MAXC, 1, L.NRG))
         pose = np.array([y, self.r0.mean() if z is None else z, roll, yaw], float)
-        st = search_wheelset(pose, self.wtab, self.wy0, self.wdy, self.wn, self.rtab, self.ry0,
-                             self.rdy, self.rn, self.params, out, self.work)
+        st = search_wheelset(pose, self.wtab, self.rtab, self.params, out, regions, int(nsamp), self.work)
         return out, st
 
+    def evaluate(self, y=0.0, z=None, roll=0.0, yaw=0.0, vel=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), V=10.0,
+                 mp=None, tables=None):
+        """Search and contact forces at one pose, by the dynamics' kernel.
+
+        Parameters are the pose (:meth:`search`), the wheelset velocity ``vel``
+        (centre velocity and angular velocity, track frame) and rolling speed
+        ``V`` [m/s], the model vector ``mp``
+        (:func:`railsim.contact.registry.model_params`) and the tables
+        (:class:`railsim.contact.registry.ModelTables`). Returns
+        ``(out, regions, strips, status)``.
+        """
+        from railsim.contact.engine import evaluate_wheelset, work_size
+        from railsim.contact.registry import ModelTables
+
+        tables = tables or ModelTables.shared()
+        out = self.new_output()
+        reg = self.new_regions()
+        strips = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
+        if getattr(self, "_work_eval", None) is None:
+            self._work_eval = np.zeros(work_size(self.wtab.shape[1]))
+        pose = np.array([y, self.r0.mean() if z is None else z, roll, yaw], float)
+        st = evaluate_wheelset(pose, np.asarray(vel, float), float(V), self.wtab, self.rtab, self.params, mp,
+                               *tables.args(), out, reg, strips, self._work_eval)
+        return out, reg, strips, st
+
     def kernel_args(self):
-        """The arrays the search kernel takes after ``pose`` (for compiled callers)."""
-        return (self.wtab, self.wy0, self.wdy, self.wn, self.rtab, self.ry0, self.rdy, self.rn,
-                self.params)
+        """The geometry arrays the kernels take: wheel tables, rail tables, parameters."""
+        return (self.wtab, self.rtab, self.params)
 
     # -- quasi-static geometry ----------------------------------------------------------
     def rest(self, y=0.0, yaw=0.0, z0=None, roll0=0.0, tol=1e-10, maxiter=50):
@@ -212,8 +250,7 @@ class WheelsetGeometry:
             Contact array at that pose (the touching points in slot 0).
         """
         return _rest(y, yaw, self.r0.mean() if z0 is None else z0, roll0, tol, maxiter,
-                     self.wtab, self.wy0, self.wdy, self.wn, self.rtab, self.ry0, self.rdy, self.rn,
-                     self.params, self.work)
+                     self.wtab, self.rtab, self.params, self.work)
 
     def static_table(self, y_values, yaw=0.0):
         """Quasi-static geometry for each lateral shift in ``y_values`` [m].
@@ -262,9 +299,9 @@ class WheelsetGeometry:
 
 
 @njit(cache=True)
-def _min_gaps(y, z, roll, yaw, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work):
+def _min_gaps(y, z, roll, yaw, wtab, rtab, params, out, reg, work):
     pose = np.array([y, z, roll, yaw])
-    search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work)
+    search_wheelset(pose, wtab, rtab, params, out, reg, 0, work)
     g = np.empty(2)
     for k in range(2):
         g[k] = out[k, 0, L.GAP_V]
@@ -275,15 +312,16 @@ def _min_gaps(y, z, roll, yaw, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, o
 
 
 @njit(cache=True)
-def _rest(y, yaw, z, roll, tol, maxiter, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, work):
+def _rest(y, yaw, z, roll, tol, maxiter, wtab, rtab, params, work):
     out = np.zeros((2, L.MAXC, L.NF))
+    reg = np.zeros((2, L.MAXC, 1, L.NRG))
     h = 1e-7
     for it in range(maxiter):
-        g0l, g0r = _min_gaps(y, z, roll, yaw, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work)
+        g0l, g0r = _min_gaps(y, z, roll, yaw, wtab, rtab, params, out, reg, work)
         if abs(g0l) < tol and abs(g0r) < tol:
             break
-        gzl, gzr = _min_gaps(y, z + h, roll, yaw, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work)
-        grl, grr = _min_gaps(y, z, roll + h, yaw, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work)
+        gzl, gzr = _min_gaps(y, z + h, roll, yaw, wtab, rtab, params, out, reg, work)
+        grl, grr = _min_gaps(y, z, roll + h, yaw, wtab, rtab, params, out, reg, work)
         j11, j12 = (gzl - g0l) / h, (grl - g0l) / h
         j21, j22 = (gzr - g0r) / h, (grr - g0r) / h
         det = j11 * j22 - j12 * j21
@@ -296,7 +334,7 @@ def _rest(y, yaw, z, roll, tol, maxiter, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn,
             dr = 2e-3 * np.sign(dr)
         z += dz
         roll += dr
-    _min_gaps(y, z, roll, yaw, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work)
+    _min_gaps(y, z, roll, yaw, wtab, rtab, params, out, reg, work)
     return z, roll, out
 
 

@@ -232,14 +232,22 @@ def _build_unit_table():
     return tab
 
 
-_UNIT_TABLE = _build_unit_table()
+_UNIT_TABLE = None
+
+
+def unit_table():
+    """The tabulated unit-force Hertz solution (built on first use, about 0.1 s; not at import)."""
+    global _UNIT_TABLE
+    if _UNIT_TABLE is None:
+        _UNIT_TABLE = _build_unit_table()
+    return _UNIT_TABLE
 
 
 @njit(cache=True)
-def hertz_unit_tabulated(A, B, E_star, tab=_UNIT_TABLE):
+def hertz_unit_tabulated(A, B, E_star, tab):
     """Hertz solution at N = 1 N from the tabulated shape functions (fast path).
 
-    Linear interpolation in u = ln(B/A) of ln k, ln((K-E)/m), ln K on a grid of
+    ``tab`` is :func:`unit_table`. Linear interpolation in u = ln(B/A) of ln k, ln((K-E)/m), ln K on a grid of
     step 0.002: relative error below 1e-7 against :func:`hertz` (measured 2.8e-8, tested). Beyond
     the table (ratio above e^12) the end values are used.
 

@@ -36,7 +36,8 @@ from numba import njit
 from railsim.contact import layout as L
 from railsim.profiles.profile import table_eval
 
-# geometry parameter vector (see WheelsetGeometry.params)
+# geometry parameter vector gp (see WheelsetGeometry): every scalar the search needs, so a
+# wheelset's geometry is three arrays (wheel tables, rail tables, gp)
 P_R0 = 0  # nominal radius left, right [m] (indices 0, 1)
 P_DTC = 2  # lateral distance of the tape circle from the wheelset centre, left, right [m]
 P_HALF_GAUGE = 4  # half gauge: lateral position of the gauge points [m]
@@ -45,7 +46,9 @@ P_RAIL_YG = 7  # gauge point y in the rotated rail profile frame, left, right [m
 P_RAIL_ZTOP = 9  # top-of-rail z in the rotated rail profile frame, left, right [m]
 P_STRIDE = 11  # coarse scan stride in wheel grid points
 P_PROMINENCE = 12  # ridge height separating two contacts [m]
-NP = 13
+P_WY0, P_WDY, P_WN = 13, 15, 17  # wheel table first y_w, step [m], valid rows; left, right
+P_RY0, P_RDY, P_RN = 19, 21, 23  # rail table first eta, step [m], valid rows; left, right
+NP = 25
 
 SIDE_SIGN = np.array([1.0, -1.0])
 
@@ -176,7 +179,231 @@ def _brent_min(k, a, x0, b, tol, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy
 
 
 @njit(cache=True)
-def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, work):
+def _zero_between(k, ya, ga, yb, gb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                  ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """Zero of the continuous vertical gap between ya (gap ga) and yb (gap gb) of opposite
+    signs, by the Illinois variant of regula falsi (to 1e-9 m in y_w)."""
+    side = 0
+    yc = ya
+    for it in range(40):
+        yc = (ya * gb - yb * ga) / (gb - ga)
+        if abs(yb - ya) < 1e-9:
+            break
+        gc = _gap_at(k, yc, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                     b1z, b2y, b2z, q)
+        if gc == 0.0:
+            break
+        if (gc > 0.0) == (gb > 0.0):
+            yb, gb = yc, gc
+            if side == -1:
+                ga *= 0.5
+            side = -1
+        else:
+            ya, ga = yc, gc
+            if side == 1:
+                gb *= 0.5
+            side = 1
+        if abs(gc) < 1e-12:
+            break
+    return yc
+
+
+@njit(cache=True)
+def _ridge_between(k, ya, yb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                   ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """Largest vertical gap on [ya, yb] (the ridge between two minima), by golden-section
+    search on a dense start grid; returns (y, gap)."""
+    nscan = 16
+    best = ya
+    gbest = -1e9
+    for i in range(nscan + 1):
+        yi = ya + (yb - ya) * i / nscan
+        gi = _gap_at(k, yi, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                     b1z, b2y, b2z, q)
+        if gi > gbest:
+            gbest = gi
+            best = yi
+    h = (yb - ya) / nscan
+    lo = max(ya, best - h)
+    hi = min(yb, best + h)
+    gr = 0.6180339887498949
+    x1 = hi - gr * (hi - lo)
+    x2 = lo + gr * (hi - lo)
+    f1 = _gap_at(k, x1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z,
+                 b2y, b2z, q)
+    f2 = _gap_at(k, x2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z,
+                 b2y, b2z, q)
+    for it in range(30):
+        if hi - lo < 1e-8:
+            break
+        if f1 > f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = hi - gr * (hi - lo)
+            f1 = _gap_at(k, x1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                         b1z, b2y, b2z, q)
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = lo + gr * (hi - lo)
+            f2 = _gap_at(k, x2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                         b1z, b2y, b2z, q)
+    if f1 > f2:
+        return x1, f1
+    return x2, f2
+
+
+@njit(cache=True)
+def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, rt, ry0, rdy, rn, r0,
+                  dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """One end of slot c's region in direction dirn (-1: towards smaller y_w).
+
+    Returns (y_w of the limit, vertical gap there, neighbour slot across a ridge or -1,
+    ST_EDGE when the scanned range ended first)."""
+    yc = out[k, c, L.Y_W]
+    gc = out[k, c, L.GAP_V]
+    ylo_tab = wy0
+    yhi_tab = wy0 + wdy * (nw - 1)
+    # nearest other active minimum in this direction
+    ynb = 1e9 * dirn
+    nb = -1
+    for c2 in range(L.MAXC):
+        if c2 == c or out[k, c2, L.ACTIVE] == 0.0:
+            continue
+        y2 = out[k, c2, L.Y_W]
+        if (y2 - yc) * dirn > 0.0 and abs(y2 - yc) < abs(ynb - yc):
+            ynb = y2
+            nb = c2
+    # walk the coarse samples from the minimum outwards
+    j = int(np.floor((yc - y_first) / h))
+    if dirn > 0.0:
+        j += 1
+    step = 1 if dirn > 0.0 else -1
+    yprev = yc
+    gprev = gc
+    while 0 <= j < ncoarse:
+        yj = y_first + h * j
+        if (yj - yc) * dirn <= 0.0:
+            j += step
+            continue
+        if nb >= 0 and (yj - ynb) * dirn >= 0.0:
+            break  # reached the neighbour's minimum with the gap still negative
+        if work[j] >= 1e8:
+            break
+        gj = _gap_at(k, yj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
+                     b1x, b1y, b1z, b2y, b2z, q)
+        if gj >= 0.0:
+            yz = _zero_between(k, yprev, gprev, yj, gj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy,
+                               cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+            return yz, 0.0, -1, 0
+        yprev = yj
+        gprev = gj
+        j += step
+    if nb >= 0 and abs(ynb - yc) < 1e8:
+        a_, b_ = (ynb, yc) if dirn < 0.0 else (yc, ynb)
+        yr, gr = _ridge_between(k, a_, b_, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                                ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+        if gr >= 0.0:  # the coarse samples missed a positive ridge: the zero before it
+            yz = _zero_between(k, yc, gc, yr, gr, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                               ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+            return yz, 0.0, -1, 0
+        return yr, gr, nb, 0
+    # end of the scanned range with the gap still negative
+    return min(max(yprev, ylo_tab), yhi_tab), gprev, -1, L.ST_EDGE
+
+
+@njit(cache=True)
+def _regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt, ry0, rdy, rn, r0, dtc,
+             hg, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """Interpenetration region of every active contact of wheel k (layout ``RH_*``, ``RG_*``).
+
+    The region of slot c runs from its gap minimum outwards in both directions to the first
+    zero of the vertical gap, or to the ridge (largest gap) between it and the nearest other
+    active minimum when the gap stays negative up to that minimum (the two overlap regions
+    join; the ridge is where they are split). Brackets come from the coarse scan in ``work``
+    (still holding the scan of this wheel), zeros and ridges are refined on the continuous
+    tables. The samples are uniform in y_w between the limits. Returns ST_EDGE when a region
+    reaches the end of the scanned range.
+    """
+    sig = 1.0 if k == 0 else -1.0
+    st = 0
+    h = wdy * stride
+    y_first = wy0 + wdy * stride * i0  # y_w of coarse sample 0
+    ns = nsamp
+    if ns > L.MAXS_REGION:
+        ns = L.MAXS_REGION
+    if ns < 3:
+        ns = 3
+    for c in range(L.MAXC):
+        o = out[k, c]
+        if o[L.ACTIVE] == 0.0:
+            continue
+        ylo_, rlo, nblo, e1 = _region_limit(k, c, -1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw,
+                                            rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                                            b1z, b2y, b2z, q)
+        yhi_, rhi, nbhi, e2 = _region_limit(k, c, 1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw,
+                                            rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                                            b1z, b2y, b2z, q)
+        st |= e1 | e2
+        # samples
+        R = reg[k, c]
+        R[0, L.RH_N] = ns
+        R[0, L.RH_YW_LO] = ylo_
+        R[0, L.RH_YW_HI] = yhi_
+        R[0, L.RH_RIDGE_LO] = rlo
+        R[0, L.RH_RIDGE_HI] = rhi
+        R[0, L.RH_NB_LO] = nblo
+        R[0, L.RH_NB_HI] = nbhi
+        R[0, L.RH_DREF] = 0.0
+        dmax = 0.0
+        imax = 1
+        for i in range(ns):
+            yw = ylo_ + (yhi_ - ylo_) * i / (ns - 1)
+            F, dF, d2F, sw = table_eval(wt, wy0, wdy, yw)
+            px, py, pz, r = _trace_point(sig, yw, F, dF, r0, dtc, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y,
+                                         b2z, q)
+            eta = sig * py - hg
+            zr, dzr, d2zr, sr_ = table_eval(rt, ry0, rdy, eta)
+            cg = 1.0 / np.sqrt(1.0 + dzr * dzr)
+            S = R[i + 1]
+            S[L.RG_YW] = yw
+            S[L.RG_WX] = px
+            S[L.RG_WY] = py
+            S[L.RG_WZ] = pz
+            S[L.RG_RZ] = zr
+            S[L.RG_RSL] = sig * dzr
+            S[L.RG_GAP] = pz - zr
+            S[L.RG_SW] = sw
+            S[L.RG_SR] = sr_
+            S[L.RG_KWX] = 1.0 / (r * np.sqrt(1.0 + dF * dF))
+            S[L.RG_KWY] = -d2F / (1.0 + dF * dF) ** 1.5
+            S[L.RG_KRY] = -d2zr * cg * cg * cg
+            S[L.RG_R] = r
+            S[L.RG_WYC] = py - cy
+            S[L.RG_WZC] = pz - cz
+            if zr - pz > dmax:
+                dmax = zr - pz
+                imax = i + 1
+        # slope of the projected wheel curve dz/dy by differences of the samples (second order,
+        # one-sided at the ends)
+        for i in range(ns):
+            if i == 0:
+                dyy = -3.0 * R[1, L.RG_WY] + 4.0 * R[2, L.RG_WY] - R[3, L.RG_WY]
+                dzz = -3.0 * R[1, L.RG_WZ] + 4.0 * R[2, L.RG_WZ] - R[3, L.RG_WZ]
+            elif i == ns - 1:
+                dyy = 3.0 * R[ns, L.RG_WY] - 4.0 * R[ns - 1, L.RG_WY] + R[ns - 2, L.RG_WY]
+                dzz = 3.0 * R[ns, L.RG_WZ] - 4.0 * R[ns - 1, L.RG_WZ] + R[ns - 2, L.RG_WZ]
+            else:
+                dyy = R[i + 2, L.RG_WY] - R[i, L.RG_WY]
+                dzz = R[i + 2, L.RG_WZ] - R[i, L.RG_WZ]
+            R[i + 1, L.RG_WSL] = dzz / dyy if dyy != 0.0 else 0.0
+        R[0, L.RH_Y_LO] = R[1, L.RG_WY]
+        R[0, L.RH_Y_HI] = R[ns, L.RG_WY]
+        R[0, L.RH_IMAX] = imax
+        R[0, L.RH_DMAX] = dmax
+    return st
+
+
+@njit(cache=True)
+def search_wheelset(pose, wtab, rtab, params, out, reg, nsamp, work):
     """Find all contacts of both wheels of a wheelset on its rails.
 
     Parameters
@@ -187,17 +414,19 @@ def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, w
         [rad], yaw [rad] (:mod:`railsim.frames`).
     wtab : ndarray (2, nw, 4)
         Wheel lateral tables (F, dF/dy, d2F/dy2, s) per side, padded.
-    wy0, wdy : ndarray (2,)
-        First coordinate and step of each wheel table [m].
-    wn : ndarray (2,) int
-        Number of valid rows of each wheel table.
-    rtab, ry0, rdy, rn
+    rtab : ndarray (2, nr, 4)
         Rail tables in the rail-mount frame: lateral coordinate eta outwards
         from the gauge point, height zeta above the top-of-rail plane.
     params : ndarray (NP,)
-        Geometry parameters (see the ``P_*`` indices).
+        Geometry parameters (see the ``P_*`` indices), including each table's
+        first coordinate, step and number of valid rows.
     out : ndarray (2, MAXC, NF)
         Filled with the contacts (:mod:`railsim.contact.layout`).
+    reg : ndarray (2, MAXC, MAXS_REGION + 1, NRG)
+        Filled with the interpenetration region of every active contact
+        (:mod:`railsim.contact.layout`, ``RH_*``/``RG_*``) when ``nsamp > 0``.
+    nsamp : int
+        Samples per region (0: regions are not computed).
     work : ndarray (max(wn),)
         Scratch buffer for the gap scan.
 
@@ -225,6 +454,10 @@ def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, w
     b2z = ax * b1y - ay * b1x
     if b2z > 0.0:
         b2x, b2y, b2z = -b2x, -b2y, -b2z
+    if nsamp > 0:
+        for k in range(2):
+            for c in range(L.MAXC):
+                reg[k, c, 0, L.RH_N] = 0.0
     hg = params[P_HALF_GAUGE]
     stride = int(params[P_STRIDE])
     prom = params[P_PROMINENCE]
@@ -232,17 +465,21 @@ def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, w
         sig = 1.0 if k == 0 else -1.0
         r0 = params[P_R0 + k]
         dtc = params[P_DTC + k]
-        nw = wn[k]
-        rnk = rn[k]
+        nw = int(params[P_WN + k])
+        rnk = int(params[P_RN + k])
+        wy0k = params[P_WY0 + k]
+        wdyk = params[P_WDY + k]
+        ry0k = params[P_RY0 + k]
+        rdyk = params[P_RDY + k]
         wt = wtab[k]
         rt = rtab[k]
         # coarse scan on the wheel grid, restricted to the wheel points above the rail
         # table. eta(i) of the bottom line (theta term left out) is nearly linear in i; the
         # trace-line term r cos(theta) b1y moves eta by at most r |r'| a_x^2 / (1 - a_x^2),
         # which the margin covers (|dF/dy| <= 10 in the tables).
-        px0, py0, pz0, r_ = _trace_point(sig, wy0[k], wt[0, 0], 0.0, r0, dtc, y, z, ax, ay, az,
+        px0, py0, pz0, r_ = _trace_point(sig, wy0k, wt[0, 0], 0.0, r0, dtc, y, z, ax, ay, az,
                                          b1x, b1y, b1z, b2y, b2z, q)
-        px1, py1, pz1, r_ = _trace_point(sig, wy0[k] + wdy[k] * (nw - 1), wt[nw - 1, 0], 0.0,
+        px1, py1, pz1, r_ = _trace_point(sig, wy0k + wdyk * (nw - 1), wt[nw - 1, 0], 0.0,
                                          r0, dtc, y, z, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
         e0 = sig * py0 - hg
         e1 = sig * py1 - hg
@@ -252,16 +489,16 @@ def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, w
             deta = (e1 - e0) / (nw - 1)
             extra = (r0 + 0.05) * 10.0 * ax * ax / (1.0 - ax * ax)
             margin = (2e-3 + extra) / deta + stride
-            i_lo = int(max(0.0, (ry0[k] - e0) / deta - margin))
-            i_hi = int(min(nw - 1.0, (ry0[k] + rdy[k] * (rnk - 1) - e0) / deta + margin))
+            i_lo = int(max(0.0, (ry0k - e0) / deta - margin))
+            i_hi = int(min(nw - 1.0, (ry0k + rdyk * (rnk - 1) - e0) / deta + margin))
             i_lo -= i_lo % stride
         ncoarse = 0
         i0 = i_lo // stride
         for i in range(i_lo, i_hi + 1, stride):
-            yw = wy0[k] + wdy[k] * i
+            yw = wy0k + wdyk * i
             px, py, pz, r = _trace_point(sig, yw, wt[i, 0], wt[i, 1], r0, dtc, y, z, ax, ay, az,
                                          b1x, b1y, b1z, b2y, b2z, q)
-            zr, inside = _rail_lin(rt, ry0[k], rdy[k], rnk, sig * py - hg)
+            zr, inside = _rail_lin(rt, ry0k, rdyk, rnk, sig * py - hg)
             work[ncoarse] = pz - zr if inside else 1e9
             ncoarse += 1
         # local minima, deepest first, separated by a ridge of at least `prom`; beyond the
@@ -306,29 +543,29 @@ def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, w
             status |= L.ST_LIFT_LEFT if k == 0 else L.ST_LIFT_RIGHT
             continue
         any_active = False
-        ylo = wy0[k]
-        yhi = wy0[k] + wdy[k] * (nw - 1)
+        ylo = wy0k
+        yhi = wy0k + wdyk * (nw - 1)
         for c in range(nfound):
             j = int(out[k, c, L.GAP_V])
             if (j == 0 and i_lo > 0) or (j == ncoarse - 1 and i_hi < nw - 1):
                 status |= L.ST_EDGE  # the minimum sits at the end of the scanned range
-            h = wdy[k] * stride
-            yc0 = wy0[k] + wdy[k] * stride * (j + i0)
-            yc, g0 = _brent_min(k, max(yc0 - h, ylo), yc0, min(yc0 + h, yhi), 1e-8, wt, wy0[k], wdy[k],
-                                rt, ry0[k], rdy[k], rnk, r0, dtc, hg, y, z, ax, ay, az, b1x, b1y, b1z,
+            h = wdyk * stride
+            yc0 = wy0k + wdyk * stride * (j + i0)
+            yc, g0 = _brent_min(k, max(yc0 - h, ylo), yc0, min(yc0 + h, yhi), 1e-8, wt, wy0k, wdyk,
+                                rt, ry0k, rdyk, rnk, r0, dtc, hg, y, z, ax, ay, az, b1x, b1y, b1z,
                                 b2y, b2z, q)
             # contact quantities at yc
-            F, dF, d2F, sw = table_eval(wt, wy0[k], wdy[k], yc)
+            F, dF, d2F, sw = table_eval(wt, wy0k, wdyk, yc)
             px, py, pz, r = _trace_point(sig, yc, F, dF, r0, dtc, y, z, ax, ay, az,
                                          b1x, b1y, b1z, b2y, b2z, q)
             eta = sig * py - hg
-            zr, dzr, d2zr, sr_ = table_eval(rt, ry0[k], rdy[k], eta)
+            zr, dzr, d2zr, sr_ = table_eval(rt, ry0k, rdyk, eta)
             gv = pz - zr
             cg = 1.0 / np.sqrt(1.0 + dzr * dzr)
             gamma = np.arctan(dzr)
             gapn = gv * cg
-            edge = (yc <= ylo + wdy[k] or yc >= yhi - wdy[k] or eta <= ry0[k] + rdy[k]
-                    or eta >= ry0[k] + rdy[k] * (rnk - 2))
+            edge = (yc <= ylo + wdyk or yc >= yhi - wdyk or eta <= ry0k + rdyk
+                    or eta >= ry0k + rdyk * (rnk - 2))
             if edge:
                 status |= L.ST_EDGE
             o = out[k, c]
@@ -384,4 +621,7 @@ def search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, params, out, w
                     out[k, c, f] = 0.0
         if not any_active:
             status |= L.ST_LIFT_LEFT if k == 0 else L.ST_LIFT_RIGHT
+        elif nsamp > 0:
+            status |= _regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0k, wdyk, nw, rt,
+                               ry0k, rdyk, rnk, r0, dtc, hg, y, z, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
     return status

@@ -37,6 +37,27 @@ NWS = 12
 # element types
 E_BUMP, E_TORSION = 0, 1
 
+# packed inputs of vehicle_forces (a few containers instead of loose arrays)
+# nodes (n, 15): reference coordinates (position, rotation vector), then the per-call states
+N_PREF, N_POS, N_VEL, N_OMG = 0, 6, 9, 12
+NNODE = 15
+# vint: integers; ws_node from VI_WS0, then 5 per element: type, body a, body b, axis, table rows
+VI_NWS, VI_NE, VI_DRIVE, VI_WS0 = 0, 1, 2, 3
+# velem (ne, 8): attachment on a (3), on b (3) in body frames [m]; stiffness, damping
+VE_PA, VE_PB, VE_K, VE_D = 0, 3, 6, 7
+NVE = 8
+# vbuf: constants and scratch of the call
+VB_DS, VB_DRIVE_V, VB_DRIVE_GAIN, VB_WS_V, VB_DRIVE_S = 0, 1, 2, 3, 4
+VB_TPOS, VB_TR, VB_POSE, VB_WVEL, VB_SGUESS = 5, 8, 17, 21, 27
+
+
+def vint_size(nws: int, ne: int) -> int:
+    return VI_WS0 + nws + 5 * ne
+
+
+def vbuf_size(nws: int) -> int:
+    return VB_SGUESS + nws
+
 
 @njit(cache=True)
 def rotvec_to_matrix(v0, v1, v2, R):
@@ -108,24 +129,39 @@ def _table_force(tab, n, d):
 
 
 @njit(cache=True)
-def vehicle_forces(q, q_t, p_ref, pos, rot, vel, omg,
-                   ws_node, ws_V, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gparams, mparams, kcoef,
-                   track, ds, s_guess, contacts, ws_state, work, tpos, tR, pose, wvel,
-                   etype, ea, eb, epa, epb, eaxis, epar, etab, etab_n,
-                   drive_node, drive_V, drive_gain, drive_s, f):
+def vehicle_forces(q, q_t, nodes, rot, vint, velem, etab, track, vbuf, wtab, rtab, gp, mp, kcoef, htab, stab,
+                   contacts, regions, strips, ws_state, work, f):
     """Generalized forces of contacts, nonlinear elements and the speed holder (see module doc).
+
+    Inputs in containers (layouts ``N_*``, ``VI_*``, ``VE_*``, ``VB_*`` above): ``nodes`` and
+    ``rot`` (node reference coordinates and states), ``vint``/``velem``/``etab`` (wheelset
+    nodes, elements, drive), ``track`` and ``vbuf`` (alignment table, constants and scratch),
+    the wheelset geometry ``wtab, rtab, gp`` (per wheelset), the models ``mp`` and tables
+    ``kcoef, htab, stab`` (:mod:`railsim.contact.engine`), and the result buffers
+    ``contacts, regions, strips, ws_state``; ``f`` receives the generalized forces.
 
     Returns the OR of all wheelsets' search status bits.
     """
+    p_ref = nodes[:, N_PREF:N_PREF + 6]
+    pos = nodes[:, N_POS:N_POS + 3]
+    vel = nodes[:, N_VEL:N_VEL + 3]
+    omg = nodes[:, N_OMG:N_OMG + 3]
     node_states(q, q_t, p_ref, pos, rot, vel, omg)
+    ds = vbuf[VB_DS]
+    ws_V = vbuf[VB_WS_V]
+    tpos = vbuf[VB_TPOS:VB_TPOS + 3]
+    tR = vbuf[VB_TR:VB_TR + 9].reshape((3, 3))
+    pose = vbuf[VB_POSE:VB_POSE + 4]
+    wvel = vbuf[VB_WVEL:VB_WVEL + 6]
     for k in range(f.shape[0]):
         f[k] = 0.0
     status = 0
-    nws = ws_node.shape[0]
+    nws = vint[VI_NWS]
+    ne = vint[VI_NE]
     for w in range(nws):
-        i = ws_node[w]
-        s, lat, vert = project_frame(pos[i], track, ds, s_guess[w], tpos, tR)
-        s_guess[w] = s
+        i = vint[VI_WS0 + w]
+        s, lat, vert = project_frame(pos[i], track, ds, vbuf[VB_SGUESS + w], tpos, tR)
+        vbuf[VB_SGUESS + w] = s
         # wheelset axle direction in the track frame: a = tR^T (rot[:,1])
         ax = tR[0, 0] * rot[i, 0, 1] + tR[1, 0] * rot[i, 1, 1] + tR[2, 0] * rot[i, 2, 1]
         ay = tR[0, 1] * rot[i, 0, 1] + tR[1, 1] * rot[i, 1, 1] + tR[2, 1] * rot[i, 2, 1]
@@ -144,8 +180,8 @@ def vehicle_forces(q, q_t, p_ref, pos, rot, vel, omg,
             wvel[k] = tR[0, k] * vel[i, 0] + tR[1, k] * vel[i, 1] + tR[2, k] * vel[i, 2]
             wvel[3 + k] = tR[0, k] * omg[i, 0] + tR[1, k] * omg[i, 1] + tR[2, k] * omg[i, 2]
         V = wvel[0] if wvel[0] > 0.1 * ws_V else ws_V
-        st = evaluate_wheelset(pose, wvel, V, wtab[w], wy0[w], wdy[w], wn[w], rtab[w], ry0[w], rdy[w],
-                               rn[w], gparams[w], mparams, kcoef, contacts[w], work)
+        st = evaluate_wheelset(pose, wvel, V, wtab[w], rtab[w], gp[w], mp, kcoef, htab, stab, contacts[w],
+                               regions[w], strips[w], work)
         status |= st
         Fx = 0.0
         Fy = 0.0
@@ -187,8 +223,7 @@ def vehicle_forces(q, q_t, p_ref, pos, rot, vel, omg,
         ws_state[w, WS_V] = wvel[0]
         ws_state[w, WS_STATUS] = st
         # the track frame turns at v_x * kappa about its z axis (plan curvature; grade and cant
-        # rates neglected)
-        # rates; the spin about the (rolled) axle is removed first
+        # rates neglected); the spin about the (rolled) axle is removed first
         wa = wvel[3] * ax + wvel[4] * ay + wvel[5] * az
         ws_state[w, WS_YAW_RATE] = (wvel[5] - wa * az) - wvel[0] * interp_column(s, track, ds, COL_KAPPA)
         # track frame -> global
@@ -200,22 +235,27 @@ def vehicle_forces(q, q_t, p_ref, pos, rot, vel, omg,
         mz = tR[2, 0] * Mx + tR[2, 1] * My + tR[2, 2] * Mz
         _add_force(f, rot, i, gx, gy, gz, mx, my, mz)
     # nonlinear elements
-    for e in range(etype.shape[0]):
-        a = ea[e]
-        b = eb[e]
-        k_ax = eaxis[e]
+    e0 = VI_WS0 + nws
+    for e in range(ne):
+        etype = vint[e0 + 5 * e]
+        a = vint[e0 + 5 * e + 1]
+        b = vint[e0 + 5 * e + 2]
+        k_ax = vint[e0 + 5 * e + 3]
+        ntab = vint[e0 + 5 * e + 4]
+        epa = velem[e, VE_PA:VE_PA + 3]
+        epb = velem[e, VE_PB:VE_PB + 3]
         # axis of body a (global)
         ex, ey, ez = rot[a, 0, k_ax], rot[a, 1, k_ax], rot[a, 2, k_ax]
-        if etype[e] == E_BUMP:
+        if etype == E_BUMP:
             # attachment points (global)
-            pax = pos[a, 0] + rot[a, 0, 0] * epa[e, 0] + rot[a, 0, 1] * epa[e, 1] + rot[a, 0, 2] * epa[e, 2]
-            pay = pos[a, 1] + rot[a, 1, 0] * epa[e, 0] + rot[a, 1, 1] * epa[e, 1] + rot[a, 1, 2] * epa[e, 2]
-            paz = pos[a, 2] + rot[a, 2, 0] * epa[e, 0] + rot[a, 2, 1] * epa[e, 1] + rot[a, 2, 2] * epa[e, 2]
-            pbx = pos[b, 0] + rot[b, 0, 0] * epb[e, 0] + rot[b, 0, 1] * epb[e, 1] + rot[b, 0, 2] * epb[e, 2]
-            pby = pos[b, 1] + rot[b, 1, 0] * epb[e, 0] + rot[b, 1, 1] * epb[e, 1] + rot[b, 1, 2] * epb[e, 2]
-            pbz = pos[b, 2] + rot[b, 2, 0] * epb[e, 0] + rot[b, 2, 1] * epb[e, 1] + rot[b, 2, 2] * epb[e, 2]
+            pax = pos[a, 0] + rot[a, 0, 0] * epa[0] + rot[a, 0, 1] * epa[1] + rot[a, 0, 2] * epa[2]
+            pay = pos[a, 1] + rot[a, 1, 0] * epa[0] + rot[a, 1, 1] * epa[1] + rot[a, 1, 2] * epa[2]
+            paz = pos[a, 2] + rot[a, 2, 0] * epa[0] + rot[a, 2, 1] * epa[1] + rot[a, 2, 2] * epa[2]
+            pbx = pos[b, 0] + rot[b, 0, 0] * epb[0] + rot[b, 0, 1] * epb[1] + rot[b, 0, 2] * epb[2]
+            pby = pos[b, 1] + rot[b, 1, 0] * epb[0] + rot[b, 1, 1] * epb[1] + rot[b, 1, 2] * epb[2]
+            pbz = pos[b, 2] + rot[b, 2, 0] * epb[0] + rot[b, 2, 1] * epb[1] + rot[b, 2, 2] * epb[2]
             d = (pbx - pax) * ex + (pby - pay) * ey + (pbz - paz) * ez
-            fmag = _table_force(etab[e], etab_n[e], d)
+            fmag = _table_force(etab[e], ntab, d)
             if fmag == 0.0:
                 continue
             sgn = 1.0 if d > 0.0 else -1.0
@@ -239,16 +279,17 @@ def vehicle_forces(q, q_t, p_ref, pos, rot, vel, omg,
                 rel12 += rot[a, m, i1] * rot[b, m, i2]
             theta = 0.5 * (rel21 - rel12)
             dom = (omg[b, 0] - omg[a, 0]) * ex + (omg[b, 1] - omg[a, 1]) * ey + (omg[b, 2] - omg[a, 2]) * ez
-            t = -(epar[e, 0] * theta + epar[e, 1] * dom)
+            t = -(velem[e, VE_K] * theta + velem[e, VE_D] * dom)
             _add_force(f, rot, b, 0.0, 0.0, 0.0, t * ex, t * ey, t * ez)
             _add_force(f, rot, a, 0.0, 0.0, 0.0, -t * ex, -t * ey, -t * ez)
     # speed holder along the local track tangent
+    drive_node = vint[VI_DRIVE]
     if drive_node >= 0:
         i = drive_node
-        s, lat, vert = project_frame(pos[i], track, ds, drive_s[0], tpos, tR)
-        drive_s[0] = s
+        s, lat, vert = project_frame(pos[i], track, ds, vbuf[VB_DRIVE_S], tpos, tR)
+        vbuf[VB_DRIVE_S] = s
         tx, ty, tz = tR[0, 0], tR[1, 0], tR[2, 0]
         vt = vel[i, 0] * tx + vel[i, 1] * ty + vel[i, 2] * tz
-        F = -drive_gain * (vt - drive_V)
+        F = -vbuf[VB_DRIVE_GAIN] * (vt - vbuf[VB_DRIVE_V])
         _add_force(f, rot, i, F * tx, F * ty, F * tz, 0.0, 0.0, 0.0)
     return status

@@ -32,12 +32,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railsim.contact import layout as L
-from railsim.contact.engine import model_params
+from railsim.config.contact import model_options
+from railsim.contact.engine import work_size
 from railsim.contact.geometry import WheelsetGeometry
 from railsim.contact.hertz import hertz
-from railsim.contact.kalker import kalker_coeffs, load_kalker_table
-from railsim.config.contact import tangential_options
+from railsim.contact.kalker import kalker_coeffs
 from railsim.contact.models import Material
+from railsim.contact.registry import ModelTables, model_params
 from railsim.track.alignment import Alignment
 from railsim.vehicle import coupling as C
 
@@ -101,10 +102,11 @@ class VehicleModel:
         rail = load_profile(track.rail_profile, "rail", field="rail_profile")
         mat = Material(E=contact.material.youngs_modulus, nu=contact.material.nu)
         self.material = mat
-        opts = tangential_options(contact.tangential_model, contact.fastsim, contact.polach)
         self.mparams = model_params(mat, contact.friction, contact.normal_model, contact.tangential_model,
-                                    restitution=contact.restitution, **opts)
-        self.kcoef = load_kalker_table(require_c33=True).coef
+                                    model_options(contact, contact.normal_model),
+                                    model_options(contact, contact.tangential_model))
+        self.tables = ModelTables.shared()
+        self.kcoef = self.tables.kcoef
         # -- wheelset geometry (one per distinct wheel definition) --------------------
         geos = {}
         self.geometries = []
@@ -260,50 +262,56 @@ class VehicleModel:
                 self.eaxis[k] = 0 if e.type == "anti_roll_bar" else 2
                 self.epar[k, 0] = e.stiffness
                 self.epar[k, 1] = e.damping
-        # -- GenericODE2 buffers ----------------------------------------------------------
+        # -- GenericODE2 buffers (a few containers: railsim.vehicle.coupling layouts) ----
         n = len(self.bodies)
         self.n_nodes = n
-        self.p_ref = np.array([np.asarray(mbs.GetNodeParameter(b.node, "referenceCoordinates"), float)
-                               for b in self.bodies])
-        self.pos = np.zeros((n, 3))
+        p_ref = np.array([np.asarray(mbs.GetNodeParameter(b.node, "referenceCoordinates"), float)
+                          for b in self.bodies])
+        self.nodes = np.zeros((n, C.NNODE))
+        self.nodes[:, C.N_PREF:C.N_PREF + 6] = p_ref
+        self.p_ref = p_ref
         self.rot = np.zeros((n, 3, 3))
-        self.vel = np.zeros((n, 3))
-        self.omg = np.zeros((n, 3))
         wsb = [b for b in self.bodies if b.is_wheelset]
         self.wheelset_names = [b.name for b in wsb]
         nws = len(wsb)
-        self.ws_node = np.array([b.index for b in wsb], np.int64)
         nw = max(g.wtab.shape[1] for g in self.geometries)
         nr = max(g.rtab.shape[1] for g in self.geometries)
         self.wtab = np.zeros((nws, 2, nw, 4))
         self.rtab = np.zeros((nws, 2, nr, 4))
-        self.wy0 = np.zeros((nws, 2))
-        self.wdy = np.zeros((nws, 2))
-        self.wn = np.zeros((nws, 2), np.int64)
-        self.ry0 = np.zeros((nws, 2))
-        self.rdy = np.zeros((nws, 2))
-        self.rn = np.zeros((nws, 2), np.int64)
         self.gparams = np.zeros((nws, self.geometries[0].params.size))
         for w, g in enumerate(self.geometries):
             self.wtab[w, :, : g.wtab.shape[1]] = g.wtab
             self.rtab[w, :, : g.rtab.shape[1]] = g.rtab
-            self.wy0[w], self.wdy[w], self.wn[w] = g.wy0, g.wdy, g.wn
-            self.ry0[w], self.rdy[w], self.rn[w] = g.ry0, g.rdy, g.rn
             self.gparams[w] = g.params
-        self.ws_V = self.V
-        self.s_guess = np.array([b.station for b in wsb])
-        self.contacts = np.zeros((nws, 2, L.MAXC, L.NF))
-        self.ws_state = np.zeros((nws, C.NWS))
-        self.work = np.zeros(nw)
-        self.tpos = np.zeros(3)
-        self.tR = np.zeros((3, 3))
-        self.pose = np.zeros(4)
-        self.wvel = np.zeros(6)
-        self.f = np.zeros(6 * n)
         drive = vehicle.drive_body or max((b for b in vehicle.bodies), key=lambda b: b.mass).name
         self.drive_node = self.by_name[drive].index
         self.drive_gain = self.total_mass / DRIVE_TAU
-        self.drive_s = np.array([self.by_name[drive].station])
+        ne = len(self.etype)
+        self.vint = np.zeros(C.vint_size(nws, ne), np.int64)
+        self.vint[C.VI_NWS], self.vint[C.VI_NE], self.vint[C.VI_DRIVE] = nws, ne, self.drive_node
+        self.vint[C.VI_WS0:C.VI_WS0 + nws] = [b.index for b in wsb]
+        e0 = C.VI_WS0 + nws
+        for k in range(ne):
+            self.vint[e0 + 5 * k:e0 + 5 * k + 5] = (self.etype[k], self.ea[k], self.eb[k], self.eaxis[k],
+                                                     self.etab_n[k])
+        self.velem = np.zeros((ne, C.NVE))
+        self.velem[:, C.VE_PA:C.VE_PA + 3] = self.epa
+        self.velem[:, C.VE_PB:C.VE_PB + 3] = self.epb
+        self.velem[:, C.VE_K] = self.epar[:, 0]
+        self.velem[:, C.VE_D] = self.epar[:, 1]
+        self.vbuf = np.zeros(C.vbuf_size(nws))
+        self.vbuf[C.VB_DS] = self.align.ds
+        self.vbuf[C.VB_DRIVE_V] = self.V
+        self.vbuf[C.VB_DRIVE_GAIN] = self.drive_gain
+        self.vbuf[C.VB_WS_V] = self.V
+        self.vbuf[C.VB_DRIVE_S] = self.by_name[drive].station
+        self.vbuf[C.VB_SGUESS:C.VB_SGUESS + nws] = [b.station for b in wsb]
+        self.contacts = np.zeros((nws, 2, L.MAXC, L.NF))
+        self.regions = np.zeros((nws, 2, L.MAXC, L.MAXS_REGION + 1, L.NRG))
+        self.strips = np.zeros((nws, 2, L.NSTRIPS_WHEEL, L.NSP))
+        self.ws_state = np.zeros((nws, C.NWS))
+        self.work = np.zeros(work_size(nw))
+        self.f = np.zeros(6 * n)
         self.calls = 0
         self.last_status = 0
 
@@ -331,6 +339,26 @@ class VehicleModel:
                                                        forceUserFunction=force))
         mbs.Assemble()
 
+    @property
+    def pos(self):
+        """Node positions (global) [m] at the last call, (n, 3) view."""
+        return self.nodes[:, C.N_POS:C.N_POS + 3]
+
+    @property
+    def vel(self):
+        """Node velocities (global) [m/s] at the last call, (n, 3) view."""
+        return self.nodes[:, C.N_VEL:C.N_VEL + 3]
+
+    @property
+    def omg(self):
+        """Node angular velocities (global) [rad/s] at the last call, (n, 3) view."""
+        return self.nodes[:, C.N_OMG:C.N_OMG + 3]
+
+    @property
+    def drive_station(self) -> float:
+        """Station of the speed-holding body at the last call [m]."""
+        return float(self.vbuf[C.VB_DRIVE_S])
+
     def _vehicle_point(self, p, s0):
         s = s0 + p[0]
         q, R = _track_pose(self.align, s)
@@ -338,13 +366,11 @@ class VehicleModel:
 
     def evaluate(self, q, q_t):
         """One call of the contact/nonlinear kernel; fills ``self.f``, ``contacts``, ``ws_state``."""
-        return C.vehicle_forces(q, q_t, self.p_ref, self.pos, self.rot, self.vel, self.omg,
-                                self.ws_node, self.ws_V, self.wtab, self.wy0, self.wdy, self.wn, self.rtab,
-                                self.ry0, self.rdy, self.rn, self.gparams, self.mparams, self.kcoef,
-                                self.align.table, self.align.ds, self.s_guess, self.contacts, self.ws_state,
-                                self.work, self.tpos, self.tR, self.pose, self.wvel, self.etype, self.ea,
-                                self.eb, self.epa, self.epb, self.eaxis, self.epar, self.etab, self.etab_n,
-                                self.drive_node, self.V, self.drive_gain, self.drive_s, self.f)
+        t = self.tables
+        return C.vehicle_forces(q, q_t, self.nodes, self.rot, self.vint, self.velem, self.etab,
+                                self.align.table, self.vbuf, self.wtab, self.rtab, self.gparams, self.mparams,
+                                t.kcoef, t.htab, t.stab, self.contacts, self.regions, self.strips,
+                                self.ws_state, self.work, self.f)
 
     def coordinates(self):
         """Current ODE2 coordinates and velocities of the generic object's nodes (stacked)."""

@@ -39,8 +39,10 @@ def test_solve_json_matches_hertz(tmp_path):
     for key in ("a", "b", "p_max", "approach", "area", "Fx", "Fy", "Mz", "normal_model", "tangential_model"):
         assert key in out
     a, b, p0, d = hertz(1.087, 3.0, contact_modulus(2.1e11, 0.3), 1e5)
-    assert_allclose([out["a"], out["b"], out["p_max"], out["approach"]], [a, b, p0, d], rtol=1e-12)
-    assert_allclose(out["area"], np.pi * a * b, rtol=1e-12)
+    # contact solve runs the dynamics' kernel, whose Hertz is the tabulated unit solution
+    # (relative error below 1e-7, tests/contact/test_hertz.py), not the exact AGM solution
+    assert_allclose([out["a"], out["b"], out["p_max"], out["approach"]], [a, b, p0, d], rtol=1e-7)
+    assert_allclose(out["area"], np.pi * a * b, rtol=2e-7)
     assert_allclose(abs(out["Fx"]), 0.3e5, rtol=0.01)  # full sliding: mu N
 
 
@@ -51,7 +53,7 @@ def test_solve_semi_axes_and_profiles(tmp_path):
     res = runner.invoke(app, ["contact", "solve", str(case), "--json"])
     assert res.exit_code == 0, res.output
     out = json.loads(res.output)
-    assert_allclose([out["a"], out["b"]], [0.006, 0.004], rtol=1e-9)
+    assert_allclose([out["a"], out["b"]], [0.006, 0.004], rtol=1e-7)  # tabulated Hertz in the kernel
     case2 = tmp_path / "prof.yaml"
     case2.write_text("geometry: {type: profiles, wheel: S1002, rail: 60E1, lateral_shift_mm: 2}\n"
                      "approach: 1.0e-4\ntangential_model: polach\n")

@@ -6,10 +6,9 @@ from numpy.testing import assert_allclose
 
 from railsim.contact import layout as L
 from railsim.contact.creepage import creepages
-from railsim.contact.engine import evaluate_wheelset, model_params
 from railsim.contact.geometry import WheelsetGeometry
-from railsim.contact.kalker import load_kalker_table
 from railsim.contact.models import ContactChain, Material, curvatures_from_semi_axes
+from railsim.contact.registry import model_params
 
 
 @pytest.fixture(scope="module")
@@ -24,10 +23,7 @@ def test_kernel_matches_chain_and_creepage_function(geo, tangential):
     z, roll, _ = geo.rest(0.003)
     pose = np.array([0.003, z - 6e-5, roll, 0.002])
     vel = np.array([V, 0.02, 0.0, 0.0, V / 0.46, 0.01])
-    out = geo.new_output()
-    kc = load_kalker_table(require_c33=True).coef
-    evaluate_wheelset(pose, vel, V, *geo.kernel_args(), model_params(m, 0.3, "hertz", tangential),
-                      kc, out, geo.work)
+    out, _, _, _ = geo.evaluate(*pose, vel=vel, V=V, mp=model_params(m, 0.3, "hertz", tangential))
     chain = ContactChain("hertz", tangential)
     n_active = 0
     for k in range(2):
@@ -53,9 +49,7 @@ def test_centred_wheelset_rolling_freely_has_only_spin(geo):
     r = out[0, 0, L.R_ROLL]
     pose = np.array([0.0, z - 5e-5, 0.0, 0.0])
     vel = np.array([V, 0.0, 0.0, 0.0, V / r, 0.0])
-    kc = load_kalker_table(require_c33=True).coef
-    evaluate_wheelset(pose, vel, V, *geo.kernel_args(), model_params(m, 0.3, "hertz", "fastsim"),
-                      kc, out, geo.work)
+    out, _, _, _ = geo.evaluate(*pose, vel=vel, V=V, mp=model_params(m, 0.3, "hertz", "fastsim"))
     for k in range(2):
         c = out[k, 0]
         assert abs(c[L.XI]) < 1e-4 and abs(c[L.ETA]) < 1e-12
@@ -85,16 +79,13 @@ def test_running_backwards_is_the_mirror_in_x(geo, tangential):
     """Reversing the motion (V, all velocities) mirrors the problem in x: the lateral force
     from geometric spin stays, the longitudinal force from a braking torque flips with V."""
     m = Material()
-    kc = load_kalker_table(require_c33=True).coef
     z, roll, out = geo.rest(0.002)
     pose = np.array([0.002, z - 5e-5, roll, 0.0])
     r = out[0, 0, L.R_ROLL]
     res = []
     for V in (20.0, -20.0):
         vel = np.array([V, 0.0, 0.0, 0.0, 0.999 * V / r, 0.0])  # rolling with a little slip
-        o = geo.new_output()
-        evaluate_wheelset(pose, vel, V, *geo.kernel_args(), model_params(m, 0.3, "hertz", tangential),
-                          kc, o, geo.work)
+        o, _, _, _ = geo.evaluate(*pose, vel=vel, V=V, mp=model_params(m, 0.3, "hertz", tangential))
         res.append(o[:, 0, [L.FX, L.FY, L.MZ]].copy())
     assert_allclose(res[1][:, 1], res[0][:, 1], rtol=1e-9)  # Fy unchanged
     assert_allclose(res[1][:, 0], -res[0][:, 0], rtol=1e-9)  # Fx opposes the (reversed) slip

@@ -110,8 +110,8 @@ def test_hunt_crossley_restitution():
 
 def test_tabulated_unit_solution_matches_exact():
     """The per-RHS fast path (tabulated shape functions) against the exact solution."""
-    from railsim.contact.hertz import hertz_unit_tabulated
+    from railsim.contact.hertz import hertz_unit_tabulated, unit_table
 
     for r in np.exp(np.linspace(0.0, 11.9, 700)):
         for A, B in ((1.3, 1.3 * r), (1.3 * r, 1.3)):
-            assert_allclose(hertz_unit_tabulated(A, B, E_STAR), hertz(A, B, E_STAR, 1.0), rtol=1e-7)
+            assert_allclose(hertz_unit_tabulated(A, B, E_STAR, unit_table()), hertz(A, B, E_STAR, 1.0), rtol=1e-7)

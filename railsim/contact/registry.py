@@ -1,0 +1,218 @@
+"""The one registry of contact models: name, kernel code, options, kernel.
+
+Every normal and tangential model is declared here once. The scenario and
+contact-case schemas (:mod:`railsim.config`) take the model names and their
+option blocks from it, :func:`model_params` packs the chosen models into the
+kernels' parameter vector, and ``railsim contact solve`` and the per-RHS
+engine (:mod:`railsim.contact.engine`) run the same kernels with it.
+
+Adding a model: its module with the kernel, a code in
+:mod:`railsim.contact.layout`, an entry here (options model and the order in
+which its options go into the kernel's parameter block), and the call in the
+engine's dispatch on that code (numba dispatches on integer codes).
+
+This module imports no kernel (the kernels are named by dotted path and
+imported on demand), so configuration and schema export stay light.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from railsim.config.base import StrictModel
+from railsim.contact import layout as L
+
+
+# --- option models (one per model; field names are the YAML keys) ---------------------------
+class NoOptions(StrictModel):
+    """The model has no options."""
+
+
+class HuntCrossleyOptions(StrictModel):
+    restitution: float = Field(0.5, gt=0.0, le=1.0, description="coefficient of restitution e at the reference impact velocity")
+    v_ref: float = Field(0.1, gt=0.0, le=10.0, description="reference impact velocity [m/s] at which e holds")
+
+
+class KikPiotrowskiOptions(StrictModel):
+    epsilon: float = Field(0.55, gt=0.2, lt=1.0, description="virtual penetration factor (Piotrowski & Kik 2008: 0.55)")
+    strips: int = Field(20, ge=4, le=L.MAXSTRIP, description="strips across the patch")
+    region_samples: int = Field(41, ge=9, le=L.MAXS_REGION, description="samples of the interpenetration region from the search")
+    restitution: float = Field(0.5, gt=0.0, le=1.0, description="Hunt-Crossley damping: coefficient of restitution")
+    v_ref: float = Field(0.1, gt=0.0, le=10.0, description="Hunt-Crossley damping: reference impact velocity [m/s]")
+
+
+class KpecOptions(StrictModel):
+    strips: int = Field(20, ge=4, le=L.MAXSTRIP, description="strips across the patch")
+    region_samples: int = Field(41, ge=9, le=L.MAXS_REGION, description="samples of the interpenetration region from the search")
+    restitution: float = Field(0.5, gt=0.0, le=1.0, description="Hunt-Crossley damping: coefficient of restitution")
+    v_ref: float = Field(0.1, gt=0.0, le=10.0, description="Hunt-Crossley damping: reference impact velocity [m/s]")
+
+
+class CurvedPatchOptions(StrictModel):
+    epsilon: float = Field(0.55, gt=0.2, lt=1.0, description="correction factor of seed 000 eq. 6 (patch limits at (1 - eps) delta_max)")
+    strips: int = Field(20, ge=4, le=L.MAXSTRIP, description="N_S: strips across the interpenetration region")
+    region_samples: int = Field(41, ge=9, le=L.MAXS_REGION, description="samples of the interpenetration region from the search")
+    restitution: float = Field(0.5, gt=0.0, le=1.0, description="c_e of seed 000 eq. 11 (factor of the elastic force while the penetration decreases)")
+    tolerance_velocity: float = Field(0.01, gt=0.0, le=10.0, description="v0 of seed 000 eq. 11 [m/s]")
+
+
+class FastsimOptions(StrictModel):
+    nx: int = Field(20, ge=2, le=400, description="cells per strip")
+    ny: int = Field(20, ge=2, le=400, description="strips of the ellipse (point normal models)")
+    elliptic_bound: bool = Field(False, description="Hertzian (elliptic) traction bound instead of Kalker's parabolic one")
+
+
+class PolachOptions(StrictModel):
+    kA: float = Field(1.0, gt=0.0, le=1.0, description="reduction factor in the adhesion area")
+    kS: float = Field(1.0, gt=0.0, le=1.0, description="reduction factor in the slip area")
+    A: float = Field(1.0, gt=0.0, le=1.0, description="ratio of friction at infinite slip velocity to mu0")
+    B: float = Field(0.0, ge=0.0, description="coefficient of exponential friction decrease [s/m]")
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    """One contact model."""
+
+    name: str  #: the name in scenario and case files
+    kind: str  #: "normal" or "tangential"
+    code: int  #: the kernels' integer code (:mod:`railsim.contact.layout`)
+    options: type[StrictModel]  #: its options (the YAML block named after the model)
+    kernel_fields: tuple  #: options in the order of the kernel's parameter block (None: unused slot)
+    kernel: str  #: dotted path of the kernel ("module:function")
+    description: str
+    reference: str
+    region: bool = False  #: needs the interpenetration region from the search
+
+    def load_kernel(self):
+        """The kernel function (imported on demand)."""
+        mod, fn = self.kernel.split(":")
+        return getattr(importlib.import_module(mod), fn)
+
+    def pack(self, options: StrictModel | dict | None) -> list[float]:
+        """The kernel's parameter block (at most 8 floats) from the options."""
+        opts = self.options.model_validate(options or {}) if not isinstance(options, self.options) else options
+        vals = [0.0 if f is None else float(getattr(opts, f)) for f in self.kernel_fields]
+        assert len(vals) <= 8
+        return vals
+
+
+NORMAL_MODELS: dict[str, ModelSpec] = {m.name: m for m in (
+    ModelSpec("hertz", "normal", L.N_HERTZ, NoOptions, (), "railsim.contact.hertz:hertz_unit_tabulated",
+              "Hertz's elliptic contact as an elastic penalty (no damping)",
+              "Johnson, Contact Mechanics (1985) §4.2"),
+    ModelSpec("hunt_crossley", "normal", L.N_HUNT_CROSSLEY, HuntCrossleyOptions, ("restitution", "v_ref"),
+              "railsim.contact.hertz:hunt_crossley", "Hertz stiffness with Hunt-Crossley damping",
+              "Hunt & Crossley, J. Appl. Mech. 42 (1975)"),
+    ModelSpec("kik_piotrowski", "normal", L.N_KIK_PIOTROWSKI, KikPiotrowskiOptions,
+              ("restitution", "v_ref", "epsilon", "strips"), "railsim.contact.kik_piotrowski:kik_piotrowski_wheel",
+              "Kik-Piotrowski non-Hertzian contact on the real profiles (virtual penetration)",
+              "Piotrowski & Kik, VSD 46 (2008) 27-48", region=True),
+    ModelSpec("kpec", "normal", L.N_KPEC, KpecOptions, ("restitution", "v_ref", None, "strips"),
+              "railsim.contact.kik_piotrowski:kik_piotrowski_wheel",
+              "Kik-Piotrowski with the virtual penetration factor of the local equivalent Hertz ellipse",
+              "Sichani, Enblom & Berg, VSD 52 (2014)", region=True),
+    ModelSpec("curved_patch", "normal", L.N_CURVED_PATCH, CurvedPatchOptions,
+              ("restitution", "tolerance_velocity", "epsilon", "strips"),
+              "railsim.contact.curved_patch:curved_patch_wheel",
+              "curved contact patch: strips along the mid-surface, Sun et al. strip forces, vector sum",
+              "seed 000 (Railway dynamics with curved contact patch), eqs. 1-11", region=True),
+)}
+
+TANGENTIAL_MODELS: dict[str, ModelSpec] = {m.name: m for m in (
+    ModelSpec("kalker_linear", "tangential", L.T_KALKER_LINEAR, NoOptions, (),
+              "railsim.contact.kalker:kalker_linear", "Kalker's linear theory (unbounded by friction)",
+              "Kalker, Three-dimensional elastic bodies in rolling contact (1990)"),
+    ModelSpec("fastsim", "tangential", L.T_FASTSIM, FastsimOptions, ("nx", "ny", "elliptic_bound"),
+              "railsim.contact.fastsim:fastsim",
+              "Kalker's FASTSIM (on the ellipse; strip by strip on non-elliptic patches)",
+              "Kalker, VSD 11 (1982) 1-13"),
+    ModelSpec("polach", "tangential", L.T_POLACH, PolachOptions, ("kA", "kS", "A", "B"),
+              "railsim.contact.polach:polach", "Polach's method with friction falling with slip velocity",
+              "Polach, VSD 33 Suppl. (1999); Wear 258 (2005)"),
+)}
+
+NormalName = Literal[tuple(NORMAL_MODELS)]  # type: ignore[valid-type]
+TangentialName = Literal[tuple(TANGENTIAL_MODELS)]  # type: ignore[valid-type]
+
+
+def options_fields(kind: str) -> dict:
+    """Pydantic field definitions ``{model name: (options class, default)}`` of one kind.
+
+    Only models that have options get a block.
+    """
+    models = NORMAL_MODELS if kind == "normal" else TANGENTIAL_MODELS
+    return {m.name: (m.options, Field(default_factory=m.options, description=f"options of '{m.name}': {m.description}"))
+            for m in models.values() if m.options is not NoOptions}
+
+
+def model_params(material, mu: float = 0.3, normal: str = "hertz", tangential: str = "fastsim",
+                 normal_options=None, tangential_options=None, b_min: float = 0.1) -> np.ndarray:
+    """Pack the model choice and constants into the kernels' parameter vector (layout ``M_*``).
+
+    Parameters
+    ----------
+    material : railsim.contact.models.Material
+        Elastic constants (E [Pa], nu).
+    mu : float
+        Friction coefficient.
+    normal, tangential : str
+        Model names (:data:`NORMAL_MODELS`, :data:`TANGENTIAL_MODELS`).
+    normal_options, tangential_options : options model or dict, optional
+        The models' options (defaults when omitted).
+    b_min : float
+        Smallest curvature sum used by Hertz [1/m] (conformal contact guard).
+    """
+    if normal not in NORMAL_MODELS:
+        raise KeyError(f"unknown normal model '{normal}' (known: {', '.join(NORMAL_MODELS)})")
+    if tangential not in TANGENTIAL_MODELS:
+        raise KeyError(f"unknown tangential model '{tangential}' (known: {', '.join(TANGENTIAL_MODELS)})")
+    ns, ts = NORMAL_MODELS[normal], TANGENTIAL_MODELS[tangential]
+    p = np.zeros(L.NM)
+    p[L.M_ESTAR], p[L.M_G], p[L.M_NU], p[L.M_MU], p[L.M_E] = (material.E_star, material.G, material.nu, mu,
+                                                               material.E)
+    p[L.M_NORMAL] = ns.code
+    p[L.M_TANGENTIAL] = ts.code
+    p[L.M_BMIN] = b_min
+    nb = ns.pack(normal_options)
+    tb = ts.pack(tangential_options)
+    p[L.M_N0:L.M_N0 + len(nb)] = nb
+    p[L.M_T0:L.M_T0 + len(tb)] = tb
+    if ns.region:
+        nopt = ns.options.model_validate(normal_options or {}) if not isinstance(normal_options, ns.options) \
+            else normal_options
+        p[L.M_REGIONS] = 1.0
+        p[L.M_NSAMP] = nopt.region_samples
+    return p
+
+
+class ModelTables:
+    """The tables the kernels read: Kalker's coefficients, Hertz's unit solution, strip integrals.
+
+    Built on first use (a few milliseconds each) and shared.
+    """
+
+    _shared: "ModelTables | None" = None
+
+    def __init__(self):
+        from railsim.contact.hertz import unit_table
+        from railsim.contact.kalker import load_kalker_table
+        from railsim.contact.strip_integrals import influence_table
+
+        self.kcoef = load_kalker_table(require_c33=True).coef
+        self.htab = unit_table()
+        self.stab = influence_table()
+
+    @classmethod
+    def shared(cls) -> "ModelTables":
+        if cls._shared is None:
+            cls._shared = cls()
+        return cls._shared
+
+    def args(self):
+        """``(kcoef, htab, stab)`` in the order the kernels take them."""
+        return self.kcoef, self.htab, self.stab
