@@ -18,6 +18,8 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="railsim: railway vehicle dynamics with an in-package wheel-rail contact engine.")
 contact_app = typer.Typer(no_args_is_help=True, help="Wheel-rail contact: static geometry and single contact problems.")
 app.add_typer(contact_app, name="contact")
+plot_app = typer.Typer(no_args_is_help=True, help="Figures (PNG) of run files: contact patches, run comparisons.")
+app.add_typer(plot_app, name="plot")
 console = Console()
 err_console = Console(stderr=True)
 
@@ -207,6 +209,42 @@ def replay(
         console.print(f"wrote {rep.rrd} (open it with: rerun {rep.rrd})")
     if rep.spawned:
         console.print("sent to the Rerun viewer")
+
+
+@plot_app.command("patches")
+@_friendly
+def plot_patches(
+    run_file: Path = typer.Argument(..., help="MCAP file written by railsim run."),
+    wheelset: str = typer.Option("ws1", "--wheelset", help="Wheelset name (e.g. ws1)."),
+    side: str = typer.Option("right", "--side", help="Wheel: left or right."),
+    times: str = typer.Option(..., "--times", help="Instants of the patch plots [s], comma-separated: 1,6,20,36.4."),
+    out_dir: Optional[Path] = typer.Option(None, "--out-dir", "-o", help="Folder for the PNGs (default: the run's folder)."),
+):
+    """Contact location on the wheel profile over the run and the patch shapes at chosen instants (PNGs)."""
+    from railsim.plots import parse_times, plot_patches as make
+
+    paths = make(run_file, wheelset=wheelset, side=side, times=parse_times(times), out_dir=out_dir)
+    for p in paths:
+        console.print(f"wrote {p}")
+
+
+@plot_app.command("runs")
+@_friendly
+def plot_runs(
+    run_files: list[Path] = typer.Argument(..., help="MCAP files written by railsim run."),
+    wheelset: str = typer.Option("ws1", "--wheelset", help="Wheelset name (e.g. ws1)."),
+    labels: Optional[str] = typer.Option(None, "--labels", help="Legend labels, comma-separated, one per file "
+                                                                  "(default: the file names)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="PNG file (default: runs_<wheelset>.png next to "
+                                                                 "the first run)."),
+    lead: str = typer.Option("axle", "--lead", help="Flange-contact lead: 'axle' (ahead of the yawed axle line) "
+                                                    "or 'track' (the contact's track-frame x)."),
+):
+    """Angle of attack and flange-contact lead of one wheelset against distance, several runs in one PNG."""
+    from railsim.plots import parse_labels, plot_runs as make
+
+    p = make(run_files, wheelset=wheelset, labels=parse_labels(labels, len(run_files)), out=out, lead=lead)
+    console.print(f"wrote {p}")
 
 
 @app.command("profiles")

@@ -238,7 +238,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
             wsa[:, 7] = np.where(ws[:, C.WS_QL] > 1.0, ws[:, C.WS_YL] / ws[:, C.WS_QL], 0.0)
             wsa[:, 8] = np.where(ws[:, C.WS_QR] > 1.0, ws[:, C.WS_YR] / ws[:, C.WS_QR], 0.0)
         dist = model.drive_station - s_drive0
-        writer.write_step(t, dist, pose, bvel, model.contacts, wsa)
+        writer.write_step(t, dist, pose, bvel, model.contacts, wsa, model.strips)
         state["steps"] += 1
         np.maximum(max_aoa, np.abs(wsa[:, 2]), out=max_aoa)
         np.maximum(max_lat, np.abs(wsa[:, 1]), out=max_lat)

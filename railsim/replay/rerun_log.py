@@ -19,7 +19,12 @@ Entity paths
 ``/world/contacts/<ws>/<side>/points``      contact points (``Points3D``), global
 ``/world/contacts/<ws>/<side>/normal_force``  normal force on the wheel (``Arrows3D``)
 ``/world/contacts/<ws>/<side>/creep_force``   creep force on the wheel (``Arrows3D``)
-``/world/contacts/<ws>/<side>/patch``       contact ellipses (flat ``Ellipsoids3D``, semi-axes a, b)
+``/world/contacts/<ws>/<side>/patch``       contact ellipses (flat ``Ellipsoids3D``, semi-axes a, b) of
+                                            the elliptic (Hertz) patches
+``/world/contacts/<ws>/<side>/patch_surface``  strip patches (non-elliptic normal models) at their true
+                                            shape: ``Mesh3D`` over the strips (x = XC -/+ XL), vertex
+                                            colour = pressure (strip peak on its centre line)
+``/world/contacts/<ws>/<side>/patch_outline``  their outlines (``LineStrips3D``, one per contact)
 ``/plots/<ws>/lateral_displacement``        [mm]
 ``/plots/<ws>/angle_of_attack``             [mrad]
 ``/plots/<ws>/<side>/YQ``                   Y/Q [-]
@@ -38,7 +43,10 @@ Reading: complete files written by :class:`railsim.results.RunWriter` are read
 by a vectorised decoder here (numba, about 20x faster than
 :func:`railsim.results.read_run`); any file it does not recognise as complete
 (cut, damaged, no footer, unknown compression) goes through ``read_run``,
-which reads what is readable and says where it stopped.
+which reads what is readable and says where it stopped. The decoder's field
+numbers are typed by hand from :mod:`railsim.results.schema`; fields it does not
+know (a later schema) are skipped by wire type, so it gives the same
+:class:`railsim.results.RunData` as ``read_run`` (patch strips included).
 
 ``rerun`` is imported only inside functions, so importing this module (and
 the rest of the CLI) stays quick.
@@ -160,6 +168,11 @@ _C_NRM = np.array([-1, 9, 10, 11], np.int64)
 _C_CRP = np.array([-1, 13, 14, 15], np.int64)
 _C_FRC = np.array([-1, 16, 17], np.int64)
 _C_PAT = np.array([-1, 19, 20, 21], np.int64)
+# PatchStrip (Contact field 17) -> strip row in layout SP_* columns
+_S_TOP = np.array([-1, L.SP_U, L.SP_W, L.SP_XL, -1, -1, L.SP_DELTA, L.SP_P0, L.SP_FN, L.SP_FX, L.SP_FY], np.int64)
+_S_POS = np.array([-1, L.SP_XC, L.SP_PY, L.SP_PZ], np.int64)
+_S_NRM = np.array([-1, -1, L.SP_NY, L.SP_NZ], np.int64)
+_F_STRIPS = 17  # Contact.strips
 
 
 @njit(cache=True)
@@ -217,8 +230,31 @@ def _wheelset(buf, p, end, row):
 
 
 @njit(cache=True)
-def _contact(buf, p, end, tmp):
-    """Contact -> tmp (23 fields); returns the slot (-1: bad)."""
+def _strip(buf, p, end, row):
+    """PatchStrip -> row (NSP, layout SP_* columns; fields not present are 0)."""
+    row[:] = 0.0
+    while p < end:
+        tag, p = _varint(buf, p)
+        f = tag >> 3
+        wt = tag & 7
+        if wt == 1 and f < _S_TOP.shape[0] and _S_TOP[f] >= 0:
+            row[_S_TOP[f]] = _f64(buf, p)
+            p += 8
+        elif wt == 2 and (f == 4 or f == 5):
+            ln, p = _varint(buf, p)
+            if not _doubles(buf, p, p + ln, row, _S_POS if f == 4 else _S_NRM):
+                return False
+            p += ln
+        else:
+            p = _skip(buf, p, wt)
+            if p < 0:
+                return False
+    return p == end
+
+
+@njit(cache=True)
+def _contact(buf, p, end, tmp, svals, scur):
+    """Contact -> tmp (23 fields), its strips -> svals[scur[0]:] (scur advanced); the slot (-1: bad)."""
     tmp[:] = 0.0
     slot = 0
     while p < end:
@@ -227,6 +263,12 @@ def _contact(buf, p, end, tmp):
         wt = tag & 7
         if f == 1 and wt == 0:
             slot, p = _varint(buf, p)
+        elif f == _F_STRIPS and wt == 2:
+            ln, p = _varint(buf, p)
+            if scur[0] >= svals.shape[0] or not _strip(buf, p, p + ln, svals[scur[0]]):
+                return -1
+            scur[0] += 1
+            p += ln
         elif wt == 1 and f < _C_TOP.shape[0] and _C_TOP[f] >= 0:
             tmp[_C_TOP[f]] = _f64(buf, p)
             p += 8
@@ -255,20 +297,26 @@ def _contact(buf, p, end, tmp):
 
 
 @njit(cache=True)
-def _contacts(buf, p, end, cons, acts, c, i, tmp):
-    """WheelContacts -> cons[:, c, i, slot] (fields first; prefilled NaN), acts[c, i, slot]."""
+def _contacts(buf, p, end, cons, acts, c, i, tmp, svals, sstart, scount, scur):
+    """WheelContacts -> cons[:, c, i, slot] (fields first; prefilled NaN), acts[c, i, slot];
+    strips -> svals rows sstart[c, i, slot] .. + scount[c, i, slot]."""
     while p < end:
         tag, p = _varint(buf, p)
         f = tag >> 3
         wt = tag & 7
         if f == 5 and wt == 2:
             ln, p = _varint(buf, p)
-            slot = _contact(buf, p, p + ln, tmp)
+            s0 = scur[0]
+            slot = _contact(buf, p, p + ln, tmp, svals, scur)
             if slot < 0:
                 return False
             if slot < acts.shape[2]:
                 cons[:, c, i, slot] = tmp
                 acts[c, i, slot] = True
+                sstart[c, i, slot] = s0
+                scount[c, i, slot] = scur[0] - s0
+            else:
+                scur[0] = s0
             p += ln
         else:
             p = _skip(buf, p, wt)
@@ -278,8 +326,46 @@ def _contacts(buf, p, end, cons, acts, c, i, tmp):
 
 
 @njit(cache=True)
+def _count_strips(buf, opcodes, starts, lengths, n, kind):
+    """Number of Contact.strips entries in the contact messages (kind 3) of a chunk (-1: bad)."""
+    total = 0
+    for r in range(n):
+        if opcodes[r] != 0x05 or lengths[r] < 22:
+            continue
+        p = starts[r]
+        cid = np.int64(buf[p]) | (np.int64(buf[p + 1]) << 8)
+        if cid >= kind.shape[0] or kind[cid] != 3:
+            continue
+        p += 22
+        end = starts[r] + lengths[r]
+        while p < end:
+            tag, p = _varint(buf, p)
+            if tag == (5 << 3 | 2):
+                ln, p = _varint(buf, p)
+                q = p
+                e = p + ln
+                while q < e:
+                    t2, q = _varint(buf, q)
+                    if t2 == (_F_STRIPS << 3 | 2):
+                        total += 1
+                    q = _skip(buf, q, t2 & 7)
+                    if q < 0:
+                        return -1
+                if q != e:
+                    return -1
+                p = e
+            else:
+                p = _skip(buf, p, tag & 7)
+                if p < 0:
+                    return -1
+        if p != end:
+            return -1
+    return total
+
+
+@njit(cache=True)
 def _decode_chunk(buf, opcodes, starts, lengths, n, kind, index, counts, caps,
-                  bodies, wss, cons, acts, log_times, tmp):
+                  bodies, wss, cons, acts, log_times, tmp, svals, sstart, sc, scur):
     """Decode the messages of one chunk into the per-kind arrays.
 
     ``kind[channel_id]``: 0 ignore, 1 body, 2 wheelset, 3 contacts; ``index[channel_id]``: row
@@ -314,7 +400,7 @@ def _decode_chunk(buf, opcodes, starts, lengths, n, kind, index, counts, caps,
         elif k == 2:
             ok = _wheelset(buf, m0, m1, wss[c, i])
         else:
-            ok = _contacts(buf, m0, m1, cons, acts, c, i, tmp)
+            ok = _contacts(buf, m0, m1, cons, acts, c, i, tmp, svals, sstart, sc, scur)
         if not ok:
             return 1
         counts[cid] = c + 1
@@ -498,9 +584,19 @@ def _fast_read(path: str):
     log_times = np.zeros(cap, np.int64)
     counts = np.zeros(maxcid, np.int64)
     tmp = np.zeros(_NCF)
+    n_strips = 0
+    for buf, ops, st, lg, n in bufs:
+        k = _count_strips(buf, ops, st, lg, n, kind)
+        if k < 0:
+            raise _NotFast("damaged message")
+        n_strips += k
+    s_vals = np.zeros((n_strips, L.NSP))
+    s_start = np.zeros((cap, 2 * nw, L.MAXC), np.int64)
+    s_count = np.zeros((cap, 2 * nw, L.MAXC), np.int64)
+    s_cur = np.zeros(1, np.int64)
     for buf, ops, st, lg, n in bufs:
         rc = _decode_chunk(buf, ops, st, lg, n, kind, index, counts, cap, body_arr, ws_arr, con_arr, act_arr,
-                           log_times, tmp)
+                           log_times, tmp, s_vals, s_start, s_count, s_cur)
         if rc != 0:
             raise _NotFast("damaged message" if rc == 1 else "more steps than expected")
     step_ids = [bodies[b] for b in body_names] + [wheelsets[w] for w in ws_names] + \
@@ -521,6 +617,8 @@ def _fast_read(path: str):
     fields = [k for k in STORED_CONTACT_FIELDS if k != L.ACTIVE]
     for c, k in enumerate(fields):
         con[L.FIELD_NAMES[k]] = con_arr[c, :n].reshape(n, nw, 2, L.MAXC)
+    strips = R.PatchStrips.from_ragged(s_vals[:int(s_cur[0])], s_start[:n].reshape(n, nw, 2, L.MAXC),
+                                       s_count[:n].reshape(n, nw, 2, L.MAXC))
 
     stop_reason = stop_message = None
     if stop_ch is not None:
@@ -552,7 +650,7 @@ def _fast_read(path: str):
         wheelset_names=ws_names, wheelsets=ws, contacts=con, metadata=metadata.get("railsim", {}),
         layout=layout, summary=R._decode_json(metadata.get("summary", {})),
         stop_reason=stop_reason, stop_message=stop_message, truncated=False, note=note, channels=chans,
-        bytes_read=size, file_size=size)
+        bytes_read=size, file_size=size, strips=strips)
 
 
 def read_for_replay(path) -> tuple:
@@ -730,6 +828,102 @@ def _wheelset_mesh(ws_cfg, track_cfg, n_theta: int = 48, n_prof: int = 60):
     return v, tri, np.vstack(cols), float(dtc + yw[0]), float(hub)
 
 
+# ---------------------------------------------------------------------------- strip patches
+#: colour stops of the strip pressure (viridis-like, 0 -> peak pressure of the run)
+_PRESSURE_STOPS = np.array([(68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253, 231, 37)], float)
+
+
+def _pressure_colors(p: np.ndarray, p_ref: float) -> np.ndarray:
+    """RGB (uint8) of pressures ``p`` on the scale 0 .. ``p_ref``."""
+    u = np.clip(np.nan_to_num(p / max(p_ref, 1.0)), 0.0, 1.0) * (len(_PRESSURE_STOPS) - 1)
+    i = np.minimum(u.astype(np.int64), len(_PRESSURE_STOPS) - 2)
+    w = (u - i)[:, None]
+    return np.round(_PRESSURE_STOPS[i] * (1 - w) + _PRESSURE_STOPS[i + 1] * w).astype(np.uint8)
+
+
+@dataclass
+class StripPatches:
+    """Track-frame geometry of the strip patches of one wheel, all steps (see :func:`strip_patches`)."""
+
+    vertices: np.ndarray         #: (Nv, 3) track frame at the contact's station [m]
+    pressure: np.ndarray         #: (Nv,) pressure at the vertex [Pa] (strip peak on the centre line, 0 at edges)
+    vertex_contact: np.ndarray   #: (Nv,) contact number of each vertex
+    triangles: np.ndarray        #: (Nt, 3) uint32, vertex indices local to the step, grouped by step
+    vertices_per_step: np.ndarray   #: (n,) int64
+    triangles_per_step: np.ndarray  #: (n,) int64
+    outline: np.ndarray          #: (No,) indices into ``vertices``: closed outline of each contact in turn
+    outline_lengths: np.ndarray  #: (C,) points of each contact's outline (2 m + 3)
+    contacts_per_step: np.ndarray   #: (n,) int64
+
+
+def strip_patches(rows: np.ndarray, cid: np.ndarray, cnt: np.ndarray, step: np.ndarray, n: int) -> StripPatches:
+    """Patch surfaces and outlines of strip contacts, vectorised over all contacts of one wheel.
+
+    ``rows`` (M, NSP) strips of C contacts in turn (``cid`` (M,) their contact numbers, ``cnt``
+    (C,) strips per contact), ``step`` (C,) the step of each contact (non-decreasing), ``n`` steps.
+    Per contact with m strips: vertices ``end0, (trail, centre, lead) * m, end1`` (trail / lead
+    at x = XC -/+ XL, ends half a strip width beyond the first and last strip centres along the
+    strip tangent (0, n_z, -n_y)); 4 m triangles; the outline runs end0, the leading edge,
+    end1, the trailing edge back, end0.
+    """
+    C = cnt.shape[0]
+    cnt = cnt.astype(np.int64)
+    first = np.cumsum(cnt) - cnt                          # first strip row of each contact
+    last = first + cnt - 1
+    rank = np.arange(rows.shape[0]) - first[cid]
+    nv = 3 * cnt + 2
+    vo = np.cumsum(nv) - nv                               # first vertex of each contact
+    V = np.zeros((int(nv.sum()), 3))
+    P = np.zeros(V.shape[0])
+    xc, xl = rows[:, L.SP_XC], rows[:, L.SP_XL]
+    py, pz = rows[:, L.SP_PY], rows[:, L.SP_PZ]
+    base = vo[cid] + 1 + 3 * rank
+    V[base] = np.stack([xc - xl, py, pz], -1)
+    V[base + 1] = np.stack([xc, py, pz], -1)
+    V[base + 2] = np.stack([xc + xl, py, pz], -1)
+    P[base + 1] = rows[:, L.SP_P0]
+    # the ends: half a strip width beyond the end strips, along the tangent pointing outwards
+    ty, tz = rows[:, L.SP_NZ], -rows[:, L.SP_NY]
+    f, l_ = first, last
+    d = (py[l_] - py[f]) * ty[f] + (pz[l_] - pz[f]) * tz[f]
+    sgn = np.where(d < 0.0, -1.0, 1.0)
+    h0 = 0.5 * rows[f, L.SP_W] * sgn
+    h1 = 0.5 * rows[l_, L.SP_W] * sgn
+    V[vo] = np.stack([xc[f], py[f] - h0 * ty[f], pz[f] - h0 * tz[f]], -1)
+    V[vo + nv - 1] = np.stack([xc[l_], py[l_] + h1 * ty[l_], pz[l_] + h1 * tz[l_]], -1)
+    vc = np.repeat(np.arange(C), nv)
+    # step-local vertex offsets
+    vps = np.bincount(step, weights=nv, minlength=n).astype(np.int64)[:n]
+    vstart = np.cumsum(vps) - vps
+    lo = vo - vstart[step]                                # contact's first vertex, step-local
+    b = lo[cid] + 1 + 3 * rank                            # trail vertex of each strip, step-local
+    mid = rank < (cnt[cid] - 1)
+    bm = b[mid]
+    t_mid = np.stack([np.stack([bm, bm + 3, bm + 1], -1), np.stack([bm + 1, bm + 3, bm + 4], -1),
+                      np.stack([bm + 1, bm + 4, bm + 2], -1), np.stack([bm + 2, bm + 4, bm + 5], -1)], 1)
+    e0 = lo
+    t_e0 = np.stack([np.stack([e0, e0 + 1, e0 + 2], -1), np.stack([e0, e0 + 2, e0 + 3], -1)], 1)
+    e1 = lo + nv - 1
+    tl = e1 - 3
+    t_e1 = np.stack([np.stack([e1, tl + 1, tl], -1), np.stack([e1, tl + 2, tl + 1], -1)], 1)
+    tris = np.concatenate([t_e0.reshape(-1, 3), t_mid.reshape(-1, 3), t_e1.reshape(-1, 3)])
+    tstep = np.concatenate([np.repeat(step, 2), np.repeat(step[cid[mid]], 4), np.repeat(step, 2)])
+    order = np.argsort(tstep, kind="stable")
+    tris = tris[order].astype(np.uint32)
+    tps = np.bincount(tstep, minlength=n).astype(np.int64)[:n]
+    # outline: end0, lead 0..m-1, end1, trail m-1..0, end0
+    no = 2 * cnt + 3
+    oo = np.cumsum(no) - no
+    out = np.zeros(int(no.sum()), np.int64)
+    out[oo] = vo
+    out[oo + no - 1] = vo
+    out[oo + 1 + cnt] = vo + nv - 1
+    out[oo[cid] + 1 + rank] = vo[cid] + 3 + 3 * rank                       # lead
+    out[oo[cid] + 2 + cnt[cid] + (cnt[cid] - 1 - rank)] = vo[cid] + 1 + 3 * rank  # trail, reversed
+    cps = np.bincount(step, minlength=n).astype(np.int64)[:n]
+    return StripPatches(V, P, vc, tris, vps, tps, out, no, cps)
+
+
 # ============================================================================ replay
 @dataclass
 class ReplayReport:
@@ -787,7 +981,7 @@ def replay(path, save=None, spawn: bool = False, *, normal_force_scale: float = 
     save : path of the ``.rrd`` to write (None: none).
     spawn : start a Rerun viewer and stream the recording to it.
     normal_force_scale, creep_force_scale : arrow length per force [m/N].
-    patch_scale : scale of the contact ellipses (1 = true size).
+    patch_scale : scale of the contact ellipses (1 = true size); strip patches are always true size.
 
     Raises :class:`railsim.errors.RailsimInputError` for a missing or non-MCAP
     file (and when neither ``save`` nor ``spawn`` is asked for). A cut or
@@ -937,6 +1131,7 @@ def replay(path, save=None, spawn: bool = False, *, normal_force_scale: float = 
 
     # ---- contacts (3D) and plots
     con = run.contacts
+    p_ref = float(np.nanmax(run.strips.values[:, L.SP_P0])) if run.strips.total else 0.0
     for j, w in enumerate(run.wheelset_names):
         wsr = run.wheelsets[:, j]
         columns(f"/plots/{w}/lateral_displacement", rr.Scalars.columns(scalars=wsr[:, 1] * 1e3))
@@ -988,12 +1183,20 @@ def replay(path, save=None, spawn: bool = False, *, normal_force_scale: float = 
             columns(f"{base}/points", rr.Points3D.columns(positions=pg).partition(lengths))
             columns(f"{base}/normal_force", rr.Arrows3D.columns(origins=pg, vectors=fn_v).partition(lengths))
             columns(f"{base}/creep_force", rr.Arrows3D.columns(origins=pg, vectors=fc_v).partition(lengths))
-            columns(f"{base}/patch", rr.Ellipsoids3D.columns(centers=pg, half_sizes=half,
-                                                             quaternions=_quat_xyzw(C)).partition(lengths))
             static(f"{base}/points", rr.Points3D.from_fields(radii=0.01, colors=_COL["point"]))
             static(f"{base}/normal_force", rr.Arrows3D.from_fields(radii=0.008, colors=_COL["normal"]))
             static(f"{base}/creep_force", rr.Arrows3D.from_fields(radii=0.008, colors=_COL["creep"]))
-            static(f"{base}/patch", rr.Ellipsoids3D.from_fields(colors=_COL["patch"], fill_mode="solid"))
+            # elliptic (Hertz) patches as ellipses; strip patches at their true shape
+            cnt_js = run.strips.count[:, j, side]                   # (n, MAXC)
+            has_strips = act & (cnt_js > 0)
+            ell = ~has_strips[sel_t, sel_k]
+            if np.any(ell) or not np.any(has_strips):
+                columns(f"{base}/patch", rr.Ellipsoids3D.columns(
+                    centers=pg[ell], half_sizes=half[ell], quaternions=_quat_xyzw(C[ell])).partition(
+                    (act & ~has_strips).sum(axis=1)))
+                static(f"{base}/patch", rr.Ellipsoids3D.from_fields(colors=_COL["patch"], fill_mode="solid"))
+            if np.any(has_strips):
+                _log_strip_patches(rr, columns, static, run, j, side, has_strips, st, frames, base, p_ref)
 
     rec.flush(blocking=True) if _flush_takes_blocking(rec) else rec.flush()
     rec.disconnect()
@@ -1002,6 +1205,29 @@ def replay(path, save=None, spawn: bool = False, *, normal_force_scale: float = 
                         frames=n, entity_paths=paths, elapsed=t_end - t_start, read_seconds=t_read - t_start,
                         log_seconds=t_end - t_read, truncated=run.truncated, note=run.note, reader=reader,
                         warnings=warnings)
+
+
+def _log_strip_patches(rr, columns, static, run, j, side, has_strips, st, frames, base, p_ref) -> None:
+    """``<base>/patch_surface`` (Mesh3D coloured by the strip pressure) and ``<base>/patch_outline``
+    (one closed line strip per contact) of the strip contacts of wheel (j, side), all steps."""
+    n = run.n_steps
+    mask = np.zeros(run.strips.count.shape, bool)
+    mask[:, j, side] = has_strips
+    rows, cid = run.strips.rows(mask)
+    step, _slot = np.nonzero(has_strips)
+    cnt = run.strips.count[:, j, side][has_strips]
+    geo = strip_patches(rows, cid, cnt, step, n)
+    Pw, Rw = frames(st[step])                                   # track frame of each contact
+    vc = geo.vertex_contact
+    Vw = Pw[vc] + np.einsum("kij,kj->ki", Rw[vc], geo.vertices)
+    cols = _pressure_colors(geo.pressure, p_ref)
+    surf = f"{base}/patch_surface"
+    columns(surf, [*rr.Mesh3D.columns(vertex_positions=Vw, vertex_colors=cols).partition(geo.vertices_per_step),
+                   *rr.Mesh3D.columns(triangle_indices=geo.triangles).partition(geo.triangles_per_step)])
+    line = Vw[geo.outline]
+    strips = np.split(line, np.cumsum(geo.outline_lengths)[:-1])
+    columns(f"{base}/patch_outline", rr.LineStrips3D.columns(strips=strips).partition(geo.contacts_per_step))
+    static(f"{base}/patch_outline", rr.LineStrips3D.from_fields(radii=0.0006, colors=_COL["patch"]))
 
 
 def _flush_takes_blocking(rec) -> bool:
@@ -1026,6 +1252,10 @@ def _log_info(static, rr, run, reader, warnings) -> None:
         lines.append(f"* warning: {wmsg}")
     lines.append(f"* arrows: normal force {NORMAL_FORCE_SCALE * 1e3:g} m/kN (red), creep force "
                  f"{CREEP_FORCE_SCALE * 1e3:g} m/kN (green); patches true size")
+    if run.strips.total:
+        p_ref = float(np.nanmax(run.strips.values[:, L.SP_P0]))
+        lines.append(f"* strip patches (`patch_surface`, `patch_outline`): colour = pressure, dark violet 0 to "
+                     f"yellow {p_ref / 1e6:.0f} MPa (the largest strip peak of the run)")
     if run.summary:
         lines += ["", "## summary", ""] + [f"* {k}: {v}" for k, v in run.summary.items()]
     static("/run/info", rr.TextDocument("\n".join(lines), media_type="text/markdown"))

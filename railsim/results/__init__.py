@@ -14,7 +14,7 @@ so Foxglove, Lichtblick and Rerun show the bodies.
 """
 
 from railsim.results.info import info_text, print_info
-from railsim.results.reader import ChannelInfo, RunData, channels, read_run
+from railsim.results.reader import ChannelInfo, PatchStrips, RunData, channels, read_run
 from railsim.results.writer import RunWriter
 
-__all__ = ["RunWriter", "read_run", "channels", "RunData", "ChannelInfo", "info_text", "print_info"]
+__all__ = ["RunWriter", "read_run", "channels", "RunData", "ChannelInfo", "PatchStrips", "info_text", "print_info"]

@@ -55,6 +55,8 @@ class RunData:
         fields; ``"active"`` is bool; NaN in inactive slots).
     metadata : the ``railsim`` metadata record (strings)
     summary : the ``summary`` record, values JSON-decoded ({} when absent)
+    strips : :class:`PatchStrips`, the patch strips of the contacts (non-elliptic normal
+        models; none in files without them); :meth:`patch_strips` gives one contact's
     stop_reason, stop_message : from ``/run/stop`` (None when absent)
     truncated : True when the file did not end with a valid footer
     note : where and why reading stopped ("" for a complete file)
@@ -79,6 +81,11 @@ class RunData:
     channels: list[ChannelInfo]
     bytes_read: int
     file_size: int
+    strips: PatchStrips | None = None
+
+    def __post_init__(self):
+        if self.strips is None:
+            self.strips = PatchStrips.empty(self.n_steps, len(self.wheelset_names))
 
     @property
     def n_steps(self) -> int:
@@ -96,12 +103,95 @@ class RunData:
         """Contacts as (n, n_wheelsets, 2, MAXC, NF) in :mod:`railsim.contact.layout` fields.
 
         Fields that are not stored are NaN; inactive slots have ACTIVE = 0 and NaN elsewhere.
+        NSTRIP is the number of stored strips of an active contact.
         """
         n, nw = self.n_steps, len(self.wheelset_names)
         out = np.full((n, nw, 2, L.MAXC, L.NF), np.nan)
         for k in STORED_CONTACT_FIELDS:
             out[..., k] = self.contacts[L.FIELD_NAMES[k]]
+        act = self.contacts[L.FIELD_NAMES[L.ACTIVE]]
+        out[..., L.NSTRIP] = np.where(act, self.strips.count, np.nan)
         return out
+
+    def strip_array(self) -> np.ndarray:
+        """Strips as (n, n_wheelsets, 2, NSTRIPS_WHEEL, NSP), the simulation's layout (0 where none),
+        to write the run again with :meth:`railsim.results.RunWriter.write_step`."""
+        n, nw = self.n_steps, len(self.wheelset_names)
+        out = np.zeros((n, nw, 2, L.NSTRIPS_WHEEL, L.NSP))
+        mask = self.strips.count > 0
+        rows, _ = self.strips.rows(mask)
+        cnt = self.strips.count[mask]
+        k, j, s, c = (np.repeat(a, cnt) for a in np.nonzero(mask))
+        rank = np.arange(rows.shape[0]) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        out[k, j, s, np.asarray(L.STRIP0)[c] + rank] = rows
+        return out
+
+    def patch_strips(self, step: int, wheelset, side, slot: int) -> np.ndarray:
+        """Strip rows (count, NSP) in layout ``SP_*`` columns of one contact at one step.
+
+        ``wheelset``: name or index; ``side``: "left"/"right" or 0/1. Empty (0, NSP) for an
+        inactive slot or an elliptic (Hertz) patch.
+        """
+        j = self.wheelset(wheelset) if isinstance(wheelset, str) else int(wheelset)
+        s = SIDES.index(side) if isinstance(side, str) else int(side)
+        return self.strips.of(int(step), j, s, int(slot))
+
+
+@dataclass
+class PatchStrips:
+    """Patch strips of all contacts of a run, ragged (non-elliptic normal models).
+
+    Attributes
+    ----------
+    values : (N, NSP) strip rows in :mod:`railsim.contact.layout` ``SP_*`` columns (u, width,
+        half-length, x, y, z, n_y, n_z, penetration, p0, normal force, Fx, Fy); TRACK frame at
+        the wheelset's station, SI. Rows are in (step, wheelset, side, slot) order, the strips
+        of a contact in their stored order.
+    start : (n, n_wheelsets, 2, MAXC) int64, first row of each contact's strips in ``values``
+    count : (n, n_wheelsets, 2, MAXC) int64, number of strips (0: inactive, or an elliptic patch)
+    """
+
+    values: np.ndarray
+    start: np.ndarray
+    count: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int, nw: int) -> "PatchStrips":
+        shape = (n, nw, 2, L.MAXC)
+        return cls(np.zeros((0, L.NSP)), np.zeros(shape, np.int64), np.zeros(shape, np.int64))
+
+    @classmethod
+    def from_ragged(cls, values: np.ndarray, start: np.ndarray, count: np.ndarray) -> "PatchStrips":
+        """Put the rows in canonical (step, wheelset, side, slot) order."""
+        values = np.asarray(values, np.float64).reshape(-1, L.NSP)
+        start = np.asarray(start, np.int64)
+        count = np.asarray(count, np.int64)
+        fc = count.ravel()
+        off = np.cumsum(fc) - fc
+        total = int(fc.sum())
+        idx = np.repeat(start.ravel() - off, fc) + np.arange(total)
+        return cls(np.ascontiguousarray(values[idx]), off.reshape(count.shape), count.copy())
+
+    @property
+    def total(self) -> int:
+        return int(self.values.shape[0])
+
+    def of(self, step: int, wheelset: int, side: int, slot: int) -> np.ndarray:
+        """Strip rows (count, NSP) of one contact (a view; empty for none)."""
+        a = int(self.start[step, wheelset, side, slot])
+        return self.values[a:a + int(self.count[step, wheelset, side, slot])]
+
+    def rows(self, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Strips of the contacts selected by a boolean ``mask`` of ``count``'s shape.
+
+        Returns (rows (M, NSP), contact number (M,)): the contacts in C order of ``mask``,
+        numbered 0.. among the selected ones, their strips in stored order.
+        """
+        c = self.count[mask]
+        a = self.start[mask]
+        off = np.cumsum(c) - c
+        idx = np.repeat(a - off, c) + np.arange(int(c.sum()))
+        return self.values[idx], np.repeat(np.arange(c.shape[0]), c)
 
 
 # ---------------------------------------------------------------------- scanning
@@ -321,6 +411,9 @@ def read_run(path) -> RunData:
     con = {L.FIELD_NAMES[k]: np.full(shape, np.nan) for k in STORED_CONTACT_FIELDS if k != L.ACTIVE}
     active = np.zeros(shape, dtype=bool)
     cols = [con[L.FIELD_NAMES[k]] for k in STORED_CONTACT_FIELDS if k != L.ACTIVE]
+    s_start = np.zeros(shape, np.int64)
+    s_count = np.zeros(shape, np.int64)
+    s_vals: list[tuple] = []
     parse = S.WheelContacts.FromString
     for j, w in enumerate(ws_names):
         for side in (0, 1):
@@ -340,7 +433,15 @@ def read_run(path) -> RunData:
                             c.penetration)
                     for arr, v in zip(cols, vals):
                         arr[k, j, side, slot] = v
+                    if c.strips:
+                        s_start[k, j, side, slot] = len(s_vals)
+                        s_count[k, j, side, slot] = len(c.strips)
+                        for q in c.strips:
+                            p, nn = q.position, q.normal
+                            s_vals.append((q.u, q.width, q.half_length, p.x, p.y, p.z, nn.y, nn.z,
+                                           q.penetration, q.p0, q.normal_force, q.fx, q.fy))
     con = {L.FIELD_NAMES[L.ACTIVE]: active, **con}
+    strips = PatchStrips.from_ragged(np.array(s_vals, np.float64).reshape(-1, L.NSP), s_start, s_count)
 
     stop_reason = stop_message = None
     if stop_ch is not None and sc.messages.get(stop_ch):
@@ -354,8 +455,8 @@ def read_run(path) -> RunData:
         summary=_decode_json(sc.metadata.get("summary", {})),
         stop_reason=stop_reason, stop_message=stop_message,
         truncated=sc.truncated, note=note, channels=_stats_channels(sc),
-        bytes_read=sc.offset, file_size=sc.size,
+        bytes_read=sc.offset, file_size=sc.size, strips=strips,
     )
 
 
-__all__ = ["ChannelInfo", "RunData", "channels", "read_run"]
+__all__ = ["ChannelInfo", "PatchStrips", "RunData", "channels", "read_run"]

@@ -41,7 +41,8 @@ FRAME_TRANSFORM_FILE = "foxglove/FrameTransform.proto"
 RAILSIM_FILE = "railsim/results.proto"
 
 #: Version of the railsim message layout (written to the file's metadata).
-SCHEMA_VERSION = "1"
+#: "2": ``Contact.strips`` (``railsim.PatchStrip``) added; files of version "1" read the same (no strips).
+SCHEMA_VERSION = "2"
 
 
 def _file(name: str, package: str, deps: list[str] = ()) -> descriptor_pb2.FileDescriptorProto:
@@ -127,6 +128,25 @@ def _build_files() -> list[descriptor_pb2.FileDescriptorProto]:
         ("b", 2, _DOUBLE),                   # lateral semi-axis [m]
         ("p_max", 3, _DOUBLE),               # maximum pressure [Pa]
     ])
+    # One lateral strip of a non-elliptic contact patch (railsim.contact.layout SP_* fields): the
+    # patch is cut in strips across the rolling direction; within a strip the pressure is
+    # semi-elliptic along x, p(x) = p0 sqrt(1 - (x - position.x)^2 / half_length^2), so the patch
+    # outline is x = position.x +/- half_length over the strip's lateral extent (position -/+
+    # width/2 along the strip's tangent (0, n_z, -n_y)). Also the shape of later patch models
+    # (Kik-Piotrowski outline, curved-patch strips, exact-solver grids written as strips).
+    # TRACK frame at the wheelset's station, like the Contact that holds it.
+    _message(rs, "PatchStrip", [
+        ("u", 1, _DOUBLE),                   # unrolled lateral coordinate of the strip centre: wheel profile arc length [m]
+        ("width", 2, _DOUBLE),               # strip width along the patch surface [m]
+        ("half_length", 3, _DOUBLE),         # half-length in the rolling direction x_L [m]
+        ("position", 4, _MSG, V3),           # strip centre [m]: x rolling-direction position (lead), y, z on the patch
+        ("normal", 5, _MSG, V3),             # unit strip normal rail -> wheel (x = 0: in the track y-z plane)
+        ("penetration", 6, _DOUBLE),         # rigid penetration of the strip along its normal [m]
+        ("p0", 7, _DOUBLE),                  # peak pressure of the strip [Pa]
+        ("normal_force", 8, _DOUBLE),        # normal force of the strip along its normal [N]
+        ("fx", 9, _DOUBLE),                  # creep force on the wheel along t1 (rolling direction) [N]
+        ("fy", 10, _DOUBLE),                 # creep force on the wheel along the strip's lateral tangent [N]
+    ])
     # One wheel-rail contact; vectors in the TRACK frame at the wheelset's station
     # (x along the track, y left, z up; railsim.frames).
     _message(rs, "Contact", [
@@ -146,6 +166,9 @@ def _build_files() -> list[descriptor_pb2.FileDescriptorProto]:
         ("spin_moment", 14, _DOUBLE),        # Mz about n, on the wheel [N m]
         ("patch", 15, _MSG, ".railsim.ContactPatch"),
         ("penetration", 16, _DOUBLE),        # normal approach delta = max(-gap, 0) [m]
+        # patch strips (non-elliptic normal models; empty for an elliptic Hertz patch). The
+        # contact's normal force is the VECTOR sum of the strip forces along their own normals.
+        ("strips", 17, _MSG, ".railsim.PatchStrip", _REP),
     ])
     # Active contacts of one wheel, topic /contacts/<wheelset>/<left|right>.
     _message(rs, "WheelContacts", [
@@ -185,6 +208,7 @@ WheelsetState = _cls("railsim.WheelsetState")
 Creepage = _cls("railsim.Creepage")
 CreepForce = _cls("railsim.CreepForce")
 ContactPatch = _cls("railsim.ContactPatch")
+PatchStrip = _cls("railsim.PatchStrip")
 Contact = _cls("railsim.Contact")
 WheelContacts = _cls("railsim.WheelContacts")
 StopReason = _cls("railsim.StopReason")

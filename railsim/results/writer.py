@@ -12,6 +12,9 @@ topic                                  schema                      messages
 ``/run/stop``                          ``railsim.StopReason``      one, from close()
 =====================================  ==========================  ==================
 
+Patch strips of the non-elliptic normal models (layout ``SP_*`` rows, argument ``strips``
+of :meth:`RunWriter.write_step`) go into ``Contact.strips`` of their contact.
+
 Metadata records: ``railsim`` (the caller's ``metadata``, written at start),
 ``railsim.layout`` (body and wheelset names, schema version), ``summary``
 (written by :meth:`RunWriter.close`, values JSON-encoded).
@@ -42,6 +45,72 @@ WHEELSET_COLUMNS = ("station", "lateral_displacement", "angle_of_attack", "Y_lef
 STORED_CONTACT_FIELDS = (L.ACTIVE, L.Y_W, L.Y_R, L.S_W, L.S_R, L.X, L.Y, L.Z, L.GAMMA, L.R_ROLL,
                          L.NX, L.NY, L.NZ, L.FN, L.XI, L.ETA, L.PHI, L.FX, L.FY, L.MZ,
                          L.A, L.B, L.PMAX, L.DELTA)
+
+
+# ---- PatchStrip wire format -----------------------------------------------------------------
+# Strips are many (up to MAXC * MAXSTRIP per wheel and step), so they are not built as protobuf
+# objects: each strip is one fixed 124-byte record, the ``Contact.strips`` (field 17) entry of a
+# ``railsim.PatchStrip`` with every field written (explicit zeros are valid protobuf), filled
+# from the strip rows with one numpy gather. Layout (tag bytes, then little-endian doubles):
+#   8a 01 79                     Contact field 17, length-delimited, 121 bytes
+#   09 u  11 width  19 half_length
+#   22 1b [09 x  11 y  19 z]     position (Vector3, 27 bytes)
+#   2a 12 [11 y  19 z]           normal (Vector3 without x, 18 bytes)
+#   31 penetration  39 p0  41 normal_force  49 fx  51 fy
+def _strip_template() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    tmpl = bytearray()
+    cols = []  # (byte offset of the double, SP column)
+
+    def dbl(tag: int, col: int) -> None:
+        tmpl.append(tag)
+        cols.append((len(tmpl), col))
+        tmpl.extend(bytes(8))
+
+    tmpl += b"\x8a\x01\x79"
+    dbl(0x09, L.SP_U)
+    dbl(0x11, L.SP_W)
+    dbl(0x19, L.SP_XL)
+    tmpl += b"\x22\x1b"
+    dbl(0x09, L.SP_XC)
+    dbl(0x11, L.SP_PY)
+    dbl(0x19, L.SP_PZ)
+    tmpl += b"\x2a\x12"
+    dbl(0x11, L.SP_NY)
+    dbl(0x19, L.SP_NZ)
+    dbl(0x31, L.SP_DELTA)
+    dbl(0x39, L.SP_P0)
+    dbl(0x41, L.SP_FN)
+    dbl(0x49, L.SP_FX)
+    dbl(0x51, L.SP_FY)
+    assert len(tmpl) == 124 and tmpl[2] == len(tmpl) - 3
+    order = [c for _, c in cols]
+    byte_idx = np.concatenate([np.arange(o, o + 8) for o, _ in cols])
+    return np.frombuffer(bytes(tmpl), np.uint8), np.array(order, np.int64), byte_idx
+
+
+_STRIP_TMPL, _STRIP_COLS, _STRIP_BYTES = _strip_template()
+STRIP_RECORD_BYTES = _STRIP_TMPL.shape[0]
+
+
+def encode_strips(rows: np.ndarray) -> bytes:
+    """``Contact.strips`` entries (field 17) of strip rows (n, NSP) in layout ``SP_*`` columns."""
+    n = rows.shape[0]
+    out = np.empty((n, STRIP_RECORD_BYTES), np.uint8)
+    out[:] = _STRIP_TMPL
+    vals = np.ascontiguousarray(rows[:, _STRIP_COLS], dtype="<f8")
+    out[:, _STRIP_BYTES] = vals.view(np.uint8).reshape(n, -1)
+    return out.tobytes()
+
+
+def _varint(v: int) -> bytes:
+    if v < 0x80:
+        return bytes((v,))
+    out = bytearray()
+    while v >= 0x80:
+        out.append((v & 0x7F) | 0x80)
+        v >>= 7
+    out.append(v)
+    return bytes(out)
 
 
 def _library() -> str:
@@ -195,15 +264,20 @@ class RunWriter:
                     self._channel(f"/contacts/{name}/{side}", S.WheelContacts, wheelset=name, index=i,
                                   side=side) for side in SIDES))
         self._stop_ch = self._channel("/run/stop", S.StopReason)
+        self._contact_msg = S.Contact()  # reused: _fill_contact sets every field
 
     # ------------------------------------------------------------------ steps
-    def write_step(self, t: float, distance: float, body_pose, body_vel, contacts, wheelsets) -> None:
+    def write_step(self, t: float, distance: float, body_pose, body_vel, contacts, wheelsets,
+                   strips=None) -> None:
         """Log one output step (see the module docstring for the channels).
 
         ``body_pose`` (n_bodies, 7) ``[x, y, z, qw, qx, qy, qz]`` global;
         ``body_vel`` (n_bodies, 6) ``[vx, vy, vz, wx, wy, wz]`` global;
         ``contacts`` (n_wheelsets, 2, MAXC, NF) in :mod:`railsim.contact.layout`;
-        ``wheelsets`` (n_wheelsets, 10) columns :data:`WHEELSET_COLUMNS`.
+        ``wheelsets`` (n_wheelsets, 10) columns :data:`WHEELSET_COLUMNS`;
+        ``strips`` (n_wheelsets, 2, NSTRIPS_WHEEL, NSP) patch strips (layout ``SP_*``) or None
+        (no strips written): the ``n = contacts[..., NSTRIP]`` strips of an ACTIVE slot ``c``
+        (rows ``STRIP0[c] .. STRIP0[c] + n - 1``) go to its ``Contact.strips``.
         """
         if self.closed:
             raise RuntimeError(f"{self.path}: write_step() after close()")
@@ -217,6 +291,10 @@ class RunWriter:
         if con.shape != (nw, 2, L.MAXC, L.NF) or ws.shape != (nw, 10):
             raise ValueError(f"contacts/wheelsets shapes {con.shape}/{ws.shape}, "
                              f"expected ({nw}, 2, {L.MAXC}, {L.NF})/({nw}, 10)")
+        if strips is not None:
+            strips = np.asarray(strips, dtype=np.float64)
+            if strips.shape != (nw, 2, L.NSTRIPS_WHEEL, L.NSP):
+                raise ValueError(f"strips shape {strips.shape}, expected ({nw}, 2, {L.NSTRIPS_WHEEL}, {L.NSP})")
         ns = _ns(t)
         seq = self.n_steps & 0xFFFFFFFF
         add = self._w.add_message
@@ -267,10 +345,20 @@ class RunWriter:
                 rows = con[j, side]
                 m = S.WheelContacts(wheelset=name, side=SIDES[side], station=s)
                 _stamp(m.timestamp, ns)
+                parts = [m.SerializeToString()]  # fields 1-4, then the contacts (field 5)
                 for k in range(L.MAXC):
                     if rows[k, L.ACTIVE] > 0.5:
-                        self._fill_contact(m.contacts.add(), k, rows[k].tolist())
-                add(self._ct_ch[j][side], ns, m.SerializeToString(), ns, seq)
+                        r = rows[k].tolist()
+                        c = self._contact_msg
+                        self._fill_contact(c, k, r)
+                        body = c.SerializeToString()
+                        if strips is not None:
+                            ns_k = r[L.NSTRIP]
+                            ns_k = int(min(max(ns_k, 0.0), L.MAXSTRIP)) if ns_k == ns_k else 0
+                            if ns_k:
+                                body += encode_strips(strips[j, side, L.STRIP0[k]:L.STRIP0[k] + ns_k])
+                        parts += (b"\x2a", _varint(len(body)), body)
+                add(self._ct_ch[j][side], ns, b"".join(parts), ns, seq)
         self.n_steps += 1
         self._last_ns = ns
 
@@ -335,4 +423,4 @@ class RunWriter:
         return False
 
 
-__all__ = ["RunWriter", "SIDES", "WHEELSET_COLUMNS", "STORED_CONTACT_FIELDS"]
+__all__ = ["RunWriter", "SIDES", "WHEELSET_COLUMNS", "STORED_CONTACT_FIELDS", "encode_strips"]
