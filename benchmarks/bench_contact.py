@@ -15,36 +15,38 @@ import time
 import numpy as np
 from numba import njit
 
-from railsim.contact.engine import evaluate_wheelset, model_params
+from railsim.contact import layout as L
+from railsim.contact.engine import evaluate_wheelset, work_size
 from railsim.contact.fastsim import fastsim
 from railsim.contact.geometry import WheelsetGeometry
-from railsim.contact.hertz import hertz, hertz_unit_tabulated
-from railsim.contact.kalker import kalker_coeffs, load_kalker_table
+from railsim.contact.hertz import hertz, hertz_unit_tabulated, unit_table
+from railsim.contact.kalker import kalker_coeffs
 from railsim.contact.models import Material
 from railsim.contact.polach import polach
+from railsim.contact.registry import ModelTables, model_params
 from railsim.contact.search import search_wheelset
 
 BATCHES, CALLS = 15, 2000
 
 
 @njit(cache=False)  # benchmark loops: compiled fresh, never stale
-def _loop_search(n, pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gp, out, work):
+def _loop_search(n, pose, wtab, rtab, gp, out, reg, nsamp, work):
     s = 0
     y0 = pose[0]
     for i in range(n):
         pose[0] = y0 + 1e-8 * (i % 100)  # vary the pose so nothing is hoisted
-        s += search_wheelset(pose, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gp, out, work)
+        s += search_wheelset(pose, wtab, rtab, gp, out, reg, nsamp, work)
     pose[0] = y0
     return s
 
 
 @njit(cache=False)  # benchmark loops: compiled fresh, never stale
-def _loop_engine(n, pose, vel, V, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gp, mp, kc, out, work):
+def _loop_engine(n, pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg, strips, work):
     s = 0
     y0 = pose[0]
     for i in range(n):
         pose[0] = y0 + 1e-8 * (i % 100)
-        s += evaluate_wheelset(pose, vel, V, wtab, wy0, wdy, wn, rtab, ry0, rdy, rn, gp, mp, kc, out, work)
+        s += evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg, strips, work)
     pose[0] = y0
     return s
 
@@ -59,10 +61,10 @@ def _loop_hertz(n, A, B, Es, N):
 
 
 @njit(cache=False)  # benchmark loops: compiled fresh, never stale
-def _loop_hertz_tab(n, A, B, Es):
+def _loop_hertz_tab(n, A, B, Es, tab):
     s = 0.0
     for i in range(n):
-        a, b, p, d = hertz_unit_tabulated(A, B + 1e-6 * (i % 100), Es)
+        a, b, p, d = hertz_unit_tabulated(A, B + 1e-6 * (i % 100), Es, tab)
         s += a
     return s
 
@@ -110,41 +112,61 @@ def _median_us_python(call):
 def main():
     geo = WheelsetGeometry("S1002", "60E1")
     mat = Material()
-    kc = load_kalker_table(require_c33=True).coef
+    tabs = ModelTables.shared()
+    kc, ht, st = tabs.args()
     V = 16.67
     z, roll, out = geo.rest(0.003)
     pose = np.array([0.003, z - 5e-5, roll, 0.002])
     vel = np.array([V, 0.01, 0.0, 0.0, V / 0.46, 0.0])
-    args = geo.kernel_args()
+    wtab, rtab, gp = geo.kernel_args()
+    out = geo.new_output()
+    reg = geo.new_regions()
+    strips = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
+    work = np.zeros(work_size(wtab.shape[1]))
     a, b, N = 6.5e-3, 4.0e-3, 7.0e4
     c11, c22, c23, c33 = kalker_coeffs(a, b, mat.nu, kc)
     rows = []
-    rows.append(("contact search, one wheelset (both wheels)",
-                 _median_us(_loop_search, pose, *args, out, geo.work), None))
+    t_search = _median_us(_loop_search, pose, wtab, rtab, gp, out, reg, 0, work)
+    rows.append(("contact search, one wheelset (both wheels)", t_search, None, 2))
+    rows.append(("search + interpenetration regions (41 samples), one wheelset",
+                 _median_us(_loop_search, pose, wtab, rtab, gp, out, reg, 41, work), None, 2))
     rows.append(("Hertz (elliptic integrals), one contact",
-                 _median_us(_loop_hertz, 1.087, 3.0, mat.E_star, N), None))
+                 _median_us(_loop_hertz, 1.087, 3.0, mat.E_star, N), None, 1))
     rows.append(("Hertz, tabulated unit solution (the per-RHS path)",
-                 _median_us(_loop_hertz_tab, 1.087, 3.0, mat.E_star), None))
+                 _median_us(_loop_hertz_tab, 1.087, 3.0, mat.E_star, unit_table()), None, 1))
     for n in (10, 20):
         rows.append((f"FASTSIM {n}x{n}, one contact",
                      _median_us(_loop_fastsim, a, b, mat.G, c11, c22, c23, 0.3, N, 1e-3, 5e-4, 0.1, n, n),
-                     10.0 if n == 20 else None))
+                     10.0 if n == 20 else None, 1))
     rows.append(("Polach, one contact",
-                 _median_us(_loop_polach, a, b, mat.G, c11, c22, c23, 0.3, N, 1e-3, 5e-4, 0.1, V, c33), None))
-    for tm, target in (("polach", 20.0), ("fastsim", None)):
-        mp = model_params(mat, 0.3, "hertz", tm)
-        rows.append((f"search + Hertz + {tm}, one wheelset",
-                     _median_us(_loop_engine, pose, vel, V, *args, mp, kc, out, geo.work), target))
+                 _median_us(_loop_polach, a, b, mat.G, c11, c22, c23, 0.3, N, 1e-3, 5e-4, 0.1, V, c33), None, 1))
+    cases = [("hertz", "polach", {}, {}, 20.0), ("hertz", "fastsim", {}, {"nx": 10, "ny": 10}, None),
+             ("hertz", "fastsim", {}, {}, None),
+             ("kik_piotrowski", "polach", {}, {}, None), ("kik_piotrowski", "fastsim", {}, {"nx": 10}, None),
+             ("kpec", "polach", {}, {}, None),
+             ("curved_patch", "polach", {"strips": 20}, {}, None),
+             ("curved_patch", "polach", {"strips": 40}, {}, None),
+             ("curved_patch", "fastsim", {"strips": 20}, {"nx": 10}, None),
+             ("curved_patch", "fastsim", {"strips": 40}, {"nx": 10}, None)]
+    engine_rows = []
+    for nm, tm, nopt, topt, target in cases:
+        mp = model_params(mat, 0.3, nm, tm, nopt, topt)
+        us = _median_us(_loop_engine, pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg, strips, work)
+        label = f"search + {nm}{' ' + str(nopt.get('strips')) + ' strips' if nopt else ''} + {tm}" \
+                f"{' ' + str(topt.get('nx')) + ' cells' if topt else ''}, one wheelset"
+        engine_rows.append((label, us, target, 2))
+    rows += engine_rows
     mp = model_params(mat, 0.3, "hertz", "polach")
     rows.append(("search + Hertz + polach, one wheelset, called from Python",
-                 _median_us_python(lambda: evaluate_wheelset(pose, vel, V, *args, mp, kc, out, geo.work)), None))
+                 _median_us_python(lambda: evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg,
+                                                             strips, work)), None, 2))
     n_act = int(out[:, :, 0].sum())
     print(f"railsim contact benchmarks (median of {BATCHES} batches of {CALLS} calls; "
-          f"{n_act} active contacts in the wheelset cases)")
-    print(f"{'case':62s} {'us/call':>9s}  target")
-    for name, us, target in rows:
+          f"{n_act} active contacts in the wheelset cases; 'per wheel' = per call / 2)")
+    print(f"{'case':70s} {'us/call':>9s} {'us/wheel':>9s} {'x search':>9s}  target")
+    for name, us, target, per in rows:
         tgt = "" if target is None else f"<= {target:g} us {'ok' if us <= target else 'MISSED'}"
-        print(f"{name:62s} {us:9.2f}  {tgt}")
+        print(f"{name:70s} {us:9.2f} {us / per:9.2f} {us / t_search:9.2f}  {tgt}")
 
 
 if __name__ == "__main__":

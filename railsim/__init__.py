@@ -13,3 +13,7 @@ Frames and sign conventions are fixed once in :mod:`railsim.frames`.
 """
 
 __version__ = "0.1.0"
+
+from railsim._cache import ensure_fresh as _ensure_fresh
+
+_ensure_fresh()  # numba caches follow the sources (railsim/_cache.py)

@@ -279,6 +279,7 @@ def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, 
     step = 1 if dirn > 0.0 else -1
     yprev = yc
     gprev = gc
+    known = True  # gprev is the continuous gap at yprev (else only the coarse sample's sign)
     while 0 <= j < ncoarse:
         yj = y_first + h * j
         if (yj - yc) * dirn <= 0.0:
@@ -286,17 +287,32 @@ def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, 
             continue
         if nb >= 0 and (yj - ynb) * dirn >= 0.0:
             break  # reached the neighbour's minimum with the gap still negative
-        if work[j] >= 1e8:
-            break
+        outside = work[j] >= 1e8  # beyond the rail table: the continuous gap extrapolates the rail
+        # the coarse samples (linear rail) tell the sign away from a crossing; the continuous gap
+        # is evaluated only near one (coarse gap above -2 um)
+        if not outside and work[j] < -2e-6:
+            yprev = yj
+            known = False
+            j += step
+            continue
         gj = _gap_at(k, yj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
                      b1x, b1y, b1z, b2y, b2z, q)
         if gj >= 0.0:
+            if not known:
+                gprev = _gap_at(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
+                                b1x, b1y, b1z, b2y, b2z, q)
             yz = _zero_between(k, yprev, gprev, yj, gj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy,
                                cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
             return yz, 0.0, -1, 0
+        if outside:  # still penetrating beyond the rail table: the region runs off the rail
+            return yj, gj, -1, L.ST_EDGE
         yprev = yj
         gprev = gj
+        known = True
         j += step
+    if not known:
+        gprev = _gap_at(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
+                        b1x, b1y, b1z, b2y, b2z, q)
     if nb >= 0 and abs(ynb - yc) < 1e8:
         a_, b_ = (ynb, yc) if dirn < 0.0 else (yc, ynb)
         yr, gr = _ridge_between(k, a_, b_, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
@@ -373,8 +389,10 @@ def _regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt
             S[L.RG_GAP] = pz - zr
             S[L.RG_SW] = sw
             S[L.RG_SR] = sr_
-            S[L.RG_KWX] = 1.0 / (r * np.sqrt(1.0 + dF * dF))
-            S[L.RG_KWY] = -d2F / (1.0 + dF * dF) ** 1.5
+            q1 = 1.0 + dF * dF
+            sq1 = np.sqrt(q1)
+            S[L.RG_KWX] = 1.0 / (r * sq1)
+            S[L.RG_KWY] = -d2F / (q1 * sq1)
             S[L.RG_KRY] = -d2zr * cg * cg * cg
             S[L.RG_R] = r
             S[L.RG_WYC] = py - cy

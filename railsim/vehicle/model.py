@@ -315,6 +315,7 @@ class VehicleModel:
         self.calls = 0
         self.last_status = 0
 
+        ncoord = 6 * n
         if floor:
             # the benchmark's floor: constant static wheel loads, no kernel
             f_floor = np.zeros(6 * n)
@@ -324,13 +325,20 @@ class VehicleModel:
 
             def force(mbs_, t, itemNumber, q, q_t):
                 self.calls += 1
-                np.asarray(q)
+                np.fromiter(q, np.float64, ncoord)
                 return f_floor
         else:
+            # Exudyn hands q and q_t over as Python lists: np.fromiter is the cheapest
+            # conversion (1.3 us for 42 values against 2.1 us for np.asarray, measured)
+            kernel = C.vehicle_forces
+            args = self.kernel_args()
+            fvec = self.f
+
             def force(mbs_, t, itemNumber, q, q_t):
                 self.calls += 1
-                self.last_status |= self.evaluate(np.asarray(q), np.asarray(q_t))
-                return self.f
+                self.last_status |= kernel(np.fromiter(q, np.float64, ncoord), np.fromiter(q_t, np.float64, ncoord),
+                                           *args)
+                return fvec
 
         nodes = [b.node for b in self.bodies]
         from exudyn.utilities import ObjectGenericODE2
@@ -364,13 +372,16 @@ class VehicleModel:
         q, R = _track_pose(self.align, s)
         return q + R @ np.array([0.0, p[1], p[2]])
 
+    def kernel_args(self) -> tuple:
+        """The containers :func:`railsim.vehicle.coupling.vehicle_forces` takes after ``q, q_t``."""
+        t = self.tables
+        return (self.nodes, self.rot, self.vint, self.velem, self.etab, self.align.table, self.vbuf, self.wtab,
+                self.rtab, self.gparams, self.mparams, t.kcoef, t.htab, t.stab, self.contacts, self.regions,
+                self.strips, self.ws_state, self.work, self.f)
+
     def evaluate(self, q, q_t):
         """One call of the contact/nonlinear kernel; fills ``self.f``, ``contacts``, ``ws_state``."""
-        t = self.tables
-        return C.vehicle_forces(q, q_t, self.nodes, self.rot, self.vint, self.velem, self.etab,
-                                self.align.table, self.vbuf, self.wtab, self.rtab, self.gparams, self.mparams,
-                                t.kcoef, t.htab, t.stab, self.contacts, self.regions, self.strips,
-                                self.ws_state, self.work, self.f)
+        return C.vehicle_forces(q, q_t, *self.kernel_args())
 
     def coordinates(self):
         """Current ODE2 coordinates and velocities of the generic object's nodes (stacked)."""
