@@ -340,4 +340,5 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
             fy += af[j] * S[m, L.SP_NY]
             fz += af[j] * S[m, L.SP_NZ]
             j += 1
-        finish_slot(o, S, cnt, fy, fz, cy, cz)
+        R = reg[k, c]
+        finish_slot(o, S, cnt, fy, fz, cy, cz, R, int(R[0, L.RH_N]))

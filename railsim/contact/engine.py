@@ -183,7 +183,8 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, w
                 fac = 1.0 + 1.5 * (1.0 - mp[n0]) * ddot / mp[n0 + 1]
                 if fac < 0.0:
                     fac = 0.0
-            elif ncode == L.N_CURVED_PATCH:
+            elif ncode == L.N_CURVED_PATCH and not given_creepage:
+                # (a static problem has no penetration velocity: no damping, the elastic force)
                 fac = damping_factor(ddot, mp[n0], mp[n0 + 1])
             ns = int(o[L.NSTRIP])
             if fac != 1.0:

@@ -31,7 +31,7 @@ Method (per contact region of one wheel, from the search's region samples)
       largest overlap (Piotrowski & Kik 2008, eq. for N).
 
 KPEC (choice made here, after Sichani et al.'s ellipse correction)
-    eps varies across the patch: at each strip the local curvature sums
+    eps varies across the patch: at each region sample the local curvature sums
     A = k_wx / 2 (rolling direction; straight rail) and
     B = max((k_wy + k_ry) / 2, b_min) give the Hertz ellipse (a_H, b_H, delta_H)
     of that curvature pair; with eps_y = B b_H^2 / delta_H and
@@ -39,7 +39,12 @@ KPEC (choice made here, after Sichani et al.'s ellipse correction)
     d > (1 - eps_y) d_ref and x_f = sqrt(2 R_x (d - (1 - eps_y) d_ref) eps_x / eps_y).
     For two quadric surfaces this gives exactly the Hertz ellipse (a_H, b_H)
     and, through the KP force formula (exact for a Hertzian pressure), the
-    Hertz force; on real profiles the factor follows the local curvature.
+    Hertz force. On real profiles made of circular arcs the local factors step
+    where the arcs join; a threshold that steps inside a region made the patch
+    spread suddenly (a force jump of 100 kN in one 5 um step was measured), so
+    the threshold uses the overlap-weighted mean eps_y of the region and the
+    rolling-direction correction eps_x / eps_y is smoothed along the region
+    (:func:`_kpec_factors`): both continuous in the pose, still exact on a quadric.
 
 Known error (literature, and tests/contact/test_kik_piotrowski.py)
     With one eps, KP's patch is an ellipse of semi-axes sqrt(eps d / A),
@@ -79,6 +84,38 @@ def _eps_xy(kwx, kwy, kry, bmin, E_star, htab):
         A = bmin
     a1, b1, p1, d1 = hertz_unit_tabulated(A, B, E_star, htab)
     return A * a1 * a1 / d1, B * b1 * b1 / d1
+
+
+@njit(cache=True)
+def _kpec_factors(R, n, tau, dd, ey_out, ratio_out, bmin, E_star, htab):
+    """KPEC's factors over a region's samples (rows 1..n of R).
+
+    ``ey_out[0]`` receives the overlap-weighted mean of the local eps_y (the patch threshold
+    uses it), ``ratio_out[i]`` the local eps_x / eps_y smoothed along tau with a triangular
+    kernel of half-width three sample spacings (the rolling-direction correction). Rail
+    and wheel profiles are arcs of constant radius, so the local factors step where the
+    arcs join; the weighting and smoothing make both continuous in the pose (a sample
+    crossing a step enters with zero weight) while keeping them exact on a quadric.
+    """
+    wsum = 0.0
+    esum = 0.0
+    for i in range(n):
+        exi, eyi = _eps_xy(R[i + 1, L.RG_KWX], R[i + 1, L.RG_KWY], R[i + 1, L.RG_KRY], bmin, E_star, htab)
+        ey_out[i] = exi / eyi  # raw ratio, smoothed below
+        w = dd[i] if dd[i] > 0.0 else 0.0
+        wsum += w
+        esum += w * eyi
+    hw = 3.0 * abs(tau[n - 1] - tau[0]) / (n - 1)
+    for i in range(n):
+        num = 0.0
+        den = 0.0
+        for j in range(max(0, i - 4), min(n, i + 5)):
+            w = 1.0 - abs(tau[j] - tau[i]) / hw
+            if w > 0.0:
+                num += w * ey_out[j]
+                den += w
+        ratio_out[i] = num / den
+    ey_out[0] = esum / wsum if wsum > 0.0 else 0.5
 
 
 @njit(cache=True)
@@ -156,12 +193,13 @@ def kik_piotrowski_wheel(k, out, reg, strips, E, nu, eps, nstrip, kpec, bmin, p_
         if o[L.DELTA] > dmax:
             dmax = o[L.DELTA]
         dref = reference_depth(k, c, reg, dmax, p_min)
-        for i in range(n):
-            if kpec:
-                exi, eyi = _eps_xy(R[i + 1, L.RG_KWX], R[i + 1, L.RG_KWY], R[i + 1, L.RG_KRY], bmin, E_star, htab)
-                ex[i] = exi / eyi
-                thr[i] = (1.0 - eyi) * dref
-            else:
+        if kpec:
+            _kpec_factors(R, n, tau, dd, thr, ex, bmin, E_star, htab)
+            ey_mean = thr[0]
+            for i in range(n):
+                thr[i] = (1.0 - ey_mean) * dref
+        else:
+            for i in range(n):
                 ex[i] = 1.0
                 thr[i] = (1.0 - eps) * dref
         if dd[imax] <= thr[imax]:
@@ -234,7 +272,11 @@ def kik_piotrowski_wheel(k, out, reg, strips, E, nu, eps, nstrip, kpec, bmin, p_
             Sj[L.SP_DELTA] = dj
             Sj[L.SP_FX] = 0.0
             Sj[L.SP_FY] = 0.0
-        N, P = kp_force(nstrip, su, sw, sxl, tau[imax], dd[imax], E, nu, stab)
+        # displacement condition at the deepest point P0 (tau = 0) with the largest overlap
+        # d0 = dmax (the search's refined penetration, or a deeper sample): the deepest SAMPLE
+        # would move u0 by up to a sample spacing as the samples slide with the pose, and on a
+        # flat overlap (wide conformal tread patch) I(u0) and so N jump by up to 1 % there
+        N, P = kp_force(nstrip, su, sw, sxl, 0.0, dmax, E, nu, stab)
         fy = 0.0
         fz = 0.0
         for j in range(nstrip):
@@ -245,4 +287,4 @@ def kik_piotrowski_wheel(k, out, reg, strips, E, nu, eps, nstrip, kpec, bmin, p_
             fy += f * ny0
             fz += f * nz0
         o[L.DELTA] = dmax
-        finish_slot(o, S, nstrip, fy, fz, cy, cz)
+        finish_slot(o, S, nstrip, fy, fz, cy, cz, R, n)

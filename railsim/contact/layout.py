@@ -43,7 +43,13 @@ PMAX = 32  #: maximum pressure [Pa]
 XI, ETA, PHI = 33, 34, 35  #: creepages [-], [-], [1/m]
 FX, FY, MZ = 36, 37, 38  #: creep forces on the wheel in the contact frame [N], spin moment [N m]
 NSTRIP = 39  #: number of patch strips of this contact in the strip array (0: elliptic patch)
-NF = 40  #: number of fields
+# shape of a strip patch as a double-elliptic region (two half-ellipses sharing the rolling
+# semi-axis AMAX, lateral semi-axes B1 and B2 on either side of the longest strip): the shape
+# data of the lookup-table creep of seed 000 / KBTNH; zero for elliptic patches
+AMAX = 40  #: largest strip half-length [m]
+B1 = 41  #: lateral extent from the longest strip to the patch edge towards smaller y_w [m]
+B2 = 42  #: lateral extent from the longest strip to the patch edge towards larger y_w [m]
+NF = 43  #: number of fields
 
 FIELD_NAMES = {
     ACTIVE: "active", Y_W: "y_wheel", Y_R: "y_rail", S_W: "s_wheel", S_R: "s_rail", X: "x", Y: "y",
@@ -52,7 +58,7 @@ FIELD_NAMES = {
     NZ: "n_z", T1X: "t1_x", T1Y: "t1_y", T1Z: "t1_z", T2X: "t2_x", T2Y: "t2_y", T2Z: "t2_z",
     RX: "r_x", RY: "r_y", RZ: "r_z", GAP_V: "gap_vertical", FN: "normal_force", A: "a", B: "b",
     PMAX: "p_max", XI: "xi", ETA: "eta", PHI: "phi", FX: "Fx", FY: "Fy", MZ: "Mz",
-    NSTRIP: "n_strips",
+    NSTRIP: "n_strips", AMAX: "a_max", B1: "b1", B2: "b2",
 }
 
 # status bits returned by the search

@@ -147,8 +147,8 @@ def reference_depth(k, c, reg, dmax, p_min):
 
 
 @njit(cache=True)
-def finish_slot(o, S, n, fy_sum, fz_sum, cy, cz):
-    """Write the contact row of a strip patch: resultant, point, equivalent ellipse.
+def finish_slot(o, S, n, fy_sum, fz_sum, cy, cz, R, nsamp):
+    """Write the contact row of a strip patch: resultant, point, equivalent ellipse, shape.
 
     ``S`` holds the slot's ``n`` strips with SP_FN set; ``fy_sum``, ``fz_sum``
     is the vector sum of the strip forces (track y, z) [N] (seed 000 eq. (9));
@@ -158,7 +158,12 @@ def finish_slot(o, S, n, fy_sum, fz_sum, cy, cz):
     * contact point: strip centres weighted by their forces (on the patch);
     * equivalent ellipse with the patch's area and lateral extent:
       b = (sum of strip widths) / 2, a = area / (pi b), area = sum 2 x_L w
-      (exact for an elliptic patch cut in strips); p_max the largest strip peak.
+      (exact for an elliptic patch cut in strips); p_max the largest strip peak;
+    * the double-elliptic shape (AMAX, B1, B2: the longest strip's half-length and the
+      lateral extents on either side of it);
+    * the profile coordinates of the contact point (Y_W, S_W, S_R, Y_R) moved from the
+      search's deepest point to the force-weighted point, from the region ``R``
+      (``nsamp`` samples), so every field of the row describes the same point.
     """
     fn = math.sqrt(fy_sum * fy_sum + fz_sum * fz_sum)
     ftot = 0.0
@@ -188,6 +193,25 @@ def finish_slot(o, S, n, fy_sum, fz_sum, cy, cz):
     xc /= ftot
     yc /= ftot
     zc /= ftot
+    # double-elliptic shape around the longest strip (strips run along increasing u)
+    jmax = 0
+    for j in range(n):
+        if S[j, L.SP_XL] > S[jmax, L.SP_XL]:
+            jmax = j
+    ulo = S[0, L.SP_U] - 0.5 * S[0, L.SP_W]
+    uhi = S[n - 1, L.SP_U] + 0.5 * S[n - 1, L.SP_W]
+    if ulo > uhi:
+        ulo, uhi = uhi, ulo
+    o[L.AMAX] = S[jmax, L.SP_XL]
+    o[L.B1] = S[jmax, L.SP_U] - ulo
+    o[L.B2] = uhi - S[jmax, L.SP_U]
+    # profile coordinates at the force-weighted point
+    sig_ = 1.0 if o[L.Y] >= 0.0 else -1.0
+    if nsamp >= 3:
+        o[L.Y_R] += sig_ * (yc - o[L.Y])
+        o[L.Y_W] = sample_interp(R, nsamp, L.RG_YW, yc)
+        o[L.S_W] = sample_interp(R, nsamp, L.RG_SW, yc)
+        o[L.S_R] = sample_interp(R, nsamp, L.RG_SR, yc)
     ny = fy_sum / fn
     nz = fz_sum / fn
     o[L.FN] = fn
