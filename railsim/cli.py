@@ -122,8 +122,23 @@ def contact_solve(
              "rolling_radius": "m", "y_wheel": "m", "y_rail": "m", "E": "Pa", "G": "Pa"}
     t = Table(title=f"{case.name}: {res['normal_model']} + {res['tangential_model']}", show_header=False)
     for k, v in res.items():
+        if isinstance(v, (list, dict)):
+            continue  # per-contact rows and strips: the table below, or --json
         t.add_row(k, f"{v:.6g} {units.get(k, '')}" if isinstance(v, float) else str(v))
     console.print(t)
+    contacts = res.get("contacts") or []
+    if len(contacts) > 0:
+        ct = Table(title="contacts of the wheel (forces on the wheel, contact frame)", padding=(0, 0))
+        cols = [("slot", "slot", 1, "{:.0f}"), ("y_w mm", "y_wheel", 1e3, "{:.2f}"),
+                ("gamma deg", "contact_angle", 57.29577951308232, "{:.1f}"),
+                ("N kN", "normal_force", 1e-3, "{:.2f}"), ("a mm", "a", 1e3, "{:.2f}"), ("b mm", "b", 1e3, "{:.2f}"),
+                ("p MPa", "p_max", 1e-6, "{:.0f}"), ("Fx kN", "Fx", 1e-3, "{:.2f}"),
+                ("Fy kN", "Fy", 1e-3, "{:.2f}"), ("Mz Nm", "Mz", 1.0, "{:.1f}"), ("strips", "n_strips", 1, "{:.0f}")]
+        for name, *_ in cols:
+            ct.add_column(name, justify="right")
+        for c in contacts:
+            ct.add_row(*[fmt.format(c[key] * scale) for _, key, scale, fmt in cols])
+        console.print(ct)
 
 
 @app.command("run")
