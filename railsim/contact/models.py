@@ -1,4 +1,9 @@
-"""Contact model families and the chain that picks them by name.
+"""Contact model families as Python classes, and the chain that picks them by name.
+
+This is the second, independent path to the point models (Hertz, Hunt-Crossley,
+Kalker linear, FASTSIM, Polach) that the tests compare the compiled engine
+with; the scenarios, ``railsim contact solve`` and the dynamics use the model
+registry (:mod:`railsim.contact.registry`) and the engine kernels.
 
 Normal models (:class:`NormalModel`) turn the contact geometry into a
 normal force and a patch; tangential models (:class:`TangentialModel`) turn
@@ -175,8 +180,6 @@ class Polach(TangentialModel):
 
 NORMAL_MODELS: dict[str, type[NormalModel]] = {m.name: m for m in (Hertz, HuntCrossley)}
 TANGENTIAL_MODELS: dict[str, type[TangentialModel]] = {m.name: m for m in (KalkerLinear, Fastsim, Polach)}
-#: integer codes of the tangential models inside the compiled wheelset kernel
-TANGENTIAL_CODES = {"kalker_linear": 0, "fastsim": 1, "polach": 2}
 
 
 class ContactChain:
