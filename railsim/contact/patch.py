@@ -100,7 +100,9 @@ def line_graph(R, n, zcol, scol, py, pz, dy, dz):
 
     Newton's method on ``z(py + t dy) - (pz + t dz)`` from t = 0 (the lines
     used cross the graph within a few penetrations of their origin); at most
-    8 steps, to 1e-12 m.
+    8 steps, stopped after a step below 1e-9 m: Newton's error after it is
+    about (f''/2f') * step^2, below 1e-15 m for these profiles (curvatures up
+    to 1e3 1/m on steep flanks).
     """
     t = 0.0
     for it in range(8):
@@ -112,7 +114,7 @@ def line_graph(R, n, zcol, scol, py, pz, dy, dz):
             break
         step = f / d
         t -= step
-        if abs(step) < 1e-12:
+        if abs(step) < 1e-9:
             break
     return t
 
