@@ -103,6 +103,25 @@ def damping_factor(delta_dot, restitution, v0):
 
 
 @njit(cache=True)
+def _segment_normal(qy, qz, m, wyc, wzc):
+    """Normal (eq. 3) of the resampled mid-surface on its segment m, oriented towards the wheel.
+
+    The tangent is the chord q_m -> q_m+1 (eq. 4-5: theta from the curve's slope, here
+    a central difference at the strip centre); the wheel centre lies at the point minus
+    (wyc, wzc), the wheel sample's offset from the centre.
+    """
+    ty = qy[m + 1] - qy[m]
+    tz = qz[m + 1] - qz[m]
+    tl = math.sqrt(ty * ty + tz * tz)
+    ny = -tz / tl
+    nz = ty / tl
+    if -(ny * wyc + nz * wzc) < 0.0:
+        ny = -ny
+        nz = -nz
+    return ny, nz
+
+
+@njit(cache=True)
 def _along(cum, n, s):
     """Index i and fraction u of arc length s in the cumulative lengths cum[0..n-1]."""
     if s <= cum[0]:
@@ -221,15 +240,7 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
         for m in range(ns):
             py = 0.5 * (qy[m] + qy[m + 1])
             pz = 0.5 * (qz[m] + qz[m + 1])
-            ty = qy[m + 1] - qy[m]
-            tz = qz[m + 1] - qz[m]
-            tl = math.sqrt(ty * ty + tz * tz)
-            ny = -tz / tl
-            nz = ty / tl
-            # towards the wheel: the wheel centre lies at (point - (wyc, wzc))
-            if -(ny * wyc + nz * wzc) < 0.0:
-                ny = -ny
-                nz = -nz
+            ny, nz = _segment_normal(qy, qz, m, wyc, wzc)
             t_r = line_graph(R, n, L.RG_RZ, L.RG_RSL, py, pz, ny, nz)
             t_w = line_graph(R, n, L.RG_WZ, L.RG_WSL, py, pz, ny, nz)
             dl[m] = t_r - t_w
@@ -280,14 +291,7 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
                 u = 1.0
             py = (1.0 - u) * qy[i] + u * qy[i + 1]
             pz = (1.0 - u) * qz[i] + u * qz[i + 1]
-            ty = qy[i + 1] - qy[i]
-            tz = qz[i + 1] - qz[i]
-            tl = math.sqrt(ty * ty + tz * tz)
-            ny = -tz / tl
-            nz = ty / tl
-            if -(ny * wyc + nz * wzc) < 0.0:
-                ny = -ny
-                nz = -nz
+            ny, nz = _segment_normal(qy, qz, i, wyc, wzc)
             g = sc / ds - 0.5
             j = int(math.floor(g))
             if j < 0:
