@@ -23,7 +23,10 @@ Entity paths
                                             the elliptic (Hertz) patches
 ``/world/contacts/<ws>/<side>/patch_surface``  strip patches (non-elliptic normal models) at their true
                                             shape: ``Mesh3D`` over the strips (x = XC -/+ XL), vertex
-                                            colour = pressure (strip peak on its centre line)
+                                            colour = pressure (strip peak on its centre line, scale
+                                            :func:`pressure_scale`); drawn
+                                            0.15 mm above the undeformed rail surface (along the
+                                            strip normals), not on the mid-surface inside the rail
 ``/world/contacts/<ws>/<side>/patch_outline``  their outlines (``LineStrips3D``, one per contact)
 ``/plots/<ws>/lateral_displacement``        [mm]
 ``/plots/<ws>/angle_of_attack``             [mrad]
@@ -829,7 +832,12 @@ def _wheelset_mesh(ws_cfg, track_cfg, n_theta: int = 48, n_prof: int = 60):
 
 
 # ---------------------------------------------------------------------------- strip patches
-#: colour stops of the strip pressure (viridis-like, 0 -> peak pressure of the run)
+#: strip patches are drawn this far [m] above the undeformed rail surface (see :func:`strip_patches`):
+#: the rail mesh is swept in chords (``_TRACK_STEP``), which stand up to step^2 / (8 R) (0.07 mm
+#: at R 450 m) off the true rail on the gauge side of the outer rail, and a patch on the true
+#: surface would be hidden in the mesh (the head's polygon lies inside the convex profile)
+_PATCH_LIFT = 1.5e-4
+#: colour stops of the strip pressure (viridis-like, 0 -> pressure_scale of the run)
 _PRESSURE_STOPS = np.array([(68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253, 231, 37)], float)
 
 
@@ -839,6 +847,19 @@ def _pressure_colors(p: np.ndarray, p_ref: float) -> np.ndarray:
     i = np.minimum(u.astype(np.int64), len(_PRESSURE_STOPS) - 2)
     w = (u - i)[:, None]
     return np.round(_PRESSURE_STOPS[i] * (1 - w) + _PRESSURE_STOPS[i + 1] * w).astype(np.uint8)
+
+
+def pressure_scale(strips) -> float:
+    """Top of the pressure colour scale [Pa]: the 99th percentile of the contacts' peak strip
+    pressures (0: no strips). Not the largest: one sliver contact of a few strips can peak at
+    several times the rest of the run and would leave every other patch dark violet."""
+    mask = strips.count > 0
+    if not np.any(mask):
+        return 0.0
+    rows, _ = strips.rows(mask)
+    c = strips.count[mask]
+    peaks = np.maximum.reduceat(np.nan_to_num(rows[:, L.SP_P0]), np.cumsum(c) - c)
+    return float(np.percentile(peaks, 99.0))
 
 
 @dataclass
@@ -856,7 +877,8 @@ class StripPatches:
     contacts_per_step: np.ndarray   #: (n,) int64
 
 
-def strip_patches(rows: np.ndarray, cid: np.ndarray, cnt: np.ndarray, step: np.ndarray, n: int) -> StripPatches:
+def strip_patches(rows: np.ndarray, cid: np.ndarray, cnt: np.ndarray, step: np.ndarray, n: int,
+                  lift: float | None = None) -> StripPatches:
     """Patch surfaces and outlines of strip contacts, vectorised over all contacts of one wheel.
 
     ``rows`` (M, NSP) strips of C contacts in turn (``cid`` (M,) their contact numbers, ``cnt``
@@ -865,6 +887,11 @@ def strip_patches(rows: np.ndarray, cid: np.ndarray, cnt: np.ndarray, step: np.n
     at x = XC -/+ XL, ends half a strip width beyond the first and last strip centres along the
     strip tangent (0, n_z, -n_y)); 4 m triangles; the outline runs end0, the leading edge,
     end1, the trailing edge back, end0.
+
+    ``lift`` (None: the strips where they are): move each vertex along its strip's normal
+    (rail -> wheel) by half the strip's penetration plus ``lift`` [m], from the mid-surface of
+    the overlap (where the curved-patch strips lie, half inside the rail) to just above the
+    undeformed rail surface, so that a drawn rail does not hide the patch.
     """
     C = cnt.shape[0]
     cnt = cnt.astype(np.int64)
@@ -891,6 +918,15 @@ def strip_patches(rows: np.ndarray, cid: np.ndarray, cnt: np.ndarray, step: np.n
     h1 = 0.5 * rows[l_, L.SP_W] * sgn
     V[vo] = np.stack([xc[f], py[f] - h0 * ty[f], pz[f] - h0 * tz[f]], -1)
     V[vo + nv - 1] = np.stack([xc[l_], py[l_] + h1 * ty[l_], pz[l_] + h1 * tz[l_]], -1)
+    if lift is not None:
+        # per vertex: the strip it belongs to (ends: the end strips), shifted along its normal
+        vs = np.zeros(V.shape[0], np.int64)
+        r = np.arange(rows.shape[0])
+        vs[base], vs[base + 1], vs[base + 2] = r, r, r
+        vs[vo], vs[vo + nv - 1] = f, l_
+        d = 0.5 * np.maximum(np.nan_to_num(rows[vs, L.SP_DELTA]), 0.0) + lift
+        V[:, 1] += d * rows[vs, L.SP_NY]
+        V[:, 2] += d * rows[vs, L.SP_NZ]
     vc = np.repeat(np.arange(C), nv)
     # step-local vertex offsets
     vps = np.bincount(step, weights=nv, minlength=n).astype(np.int64)[:n]
@@ -1131,7 +1167,7 @@ def replay(path, save=None, spawn: bool = False, *, normal_force_scale: float = 
 
     # ---- contacts (3D) and plots
     con = run.contacts
-    p_ref = float(np.nanmax(run.strips.values[:, L.SP_P0])) if run.strips.total else 0.0
+    p_ref = pressure_scale(run.strips)
     for j, w in enumerate(run.wheelset_names):
         wsr = run.wheelsets[:, j]
         columns(f"/plots/{w}/lateral_displacement", rr.Scalars.columns(scalars=wsr[:, 1] * 1e3))
@@ -1216,7 +1252,7 @@ def _log_strip_patches(rr, columns, static, run, j, side, has_strips, st, frames
     rows, cid = run.strips.rows(mask)
     step, _slot = np.nonzero(has_strips)
     cnt = run.strips.count[:, j, side][has_strips]
-    geo = strip_patches(rows, cid, cnt, step, n)
+    geo = strip_patches(rows, cid, cnt, step, n, lift=_PATCH_LIFT)
     Pw, Rw = frames(st[step])                                   # track frame of each contact
     vc = geo.vertex_contact
     Vw = Pw[vc] + np.einsum("kij,kj->ki", Rw[vc], geo.vertices)
@@ -1253,9 +1289,10 @@ def _log_info(static, rr, run, reader, warnings) -> None:
     lines.append(f"* arrows: normal force {NORMAL_FORCE_SCALE * 1e3:g} m/kN (red), creep force "
                  f"{CREEP_FORCE_SCALE * 1e3:g} m/kN (green); patches true size")
     if run.strips.total:
-        p_ref = float(np.nanmax(run.strips.values[:, L.SP_P0]))
+        p_ref = pressure_scale(run.strips)
         lines.append(f"* strip patches (`patch_surface`, `patch_outline`): colour = pressure, dark violet 0 to "
-                     f"yellow {p_ref / 1e6:.0f} MPa (the largest strip peak of the run)")
+                     f"yellow {p_ref / 1e6:.0f} MPa (99th percentile of the contacts' peaks; higher peaks "
+                     f"yellow too), drawn 0.15 mm above the rail surface")
     if run.summary:
         lines += ["", "## summary", ""] + [f"* {k}: {v}" for k, v in run.summary.items()]
     static("/run/info", rr.TextDocument("\n".join(lines), media_type="text/markdown"))
