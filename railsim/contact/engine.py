@@ -32,8 +32,6 @@ Models (codes in :mod:`railsim.contact.layout`)
 
 from __future__ import annotations
 
-import math
-
 from numba import njit
 
 from railsim.contact import layout as L
@@ -251,8 +249,7 @@ def _fastsim_patch(k, c, o, strips, ns, G, a, b, c11, c22, c23, mu, xi, eta, phi
     fys = mw[6 * M:7 * M]
     t2y, t2z = o[L.T2Y], o[L.T2Z]
     py, pz = o[L.Y], o[L.Z]
-    vx, vy, vz = vel[0], vel[1], vel[2]
-    wx, wy, wz = vel[3], vel[4], vel[5]
+    vx, wy, wz = vel[0], vel[4], vel[5]
     cyc = o[L.Y] - o[L.RY]
     czc = o[L.Z] - o[L.RZ]
     for j in range(ns):
@@ -265,10 +262,9 @@ def _fastsim_patch(k, c, o, strips, ns, G, a, b, c11, c22, c23, mu, xi, eta, phi
         if given_creepage:
             dxi[j] = 0.0
         else:
-            rx = Sj[L.SP_XC]
             ry = Sj[L.SP_PY] - cyc
             rz = Sj[L.SP_PZ] - czc
-            ux = vx + wy * rz - wz * ry
+            ux = vx + wy * rz - wz * ry  # rolling-direction velocity of the wheel at the strip
             xij = sg * ux / Ve
             dxi[j] = xij - xi + phi * y[j]
     l1, l2, l3 = fastsim_flexibilities(a, b, G, c11, c22, c23)
