@@ -104,12 +104,17 @@ def contact_geometry(
 def contact_solve(
     case: Path = typer.Argument(..., help="YAML contact case (geometry, material, load, creepages, models)."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON (SI units)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Wheelset sweep: table stem (writes STEM.csv and STEM.parquet; default: the case name in the working folder)."),
 ):
-    """Solve one contact problem: normal model then tangential model."""
+    """Solve one contact problem, or the wheelset contact problem of a case with a ``wheelset`` block."""
     from railsim.commands.contact import solve_case
-    from railsim.config.base import load_model
+    from railsim.config.base import load_model, load_yaml
     from railsim.config.contact import ContactCase
 
+    raw = load_yaml(case)
+    if isinstance(raw, dict) and "wheelset" in raw:
+        _solve_wheelset(case, as_json, out)
+        return
     c = load_model(case, ContactCase)
     if c.geometry.type == "profiles":
         c = c.model_copy(update={"geometry": c.geometry.resolve_paths(case.parent)})
@@ -139,6 +144,52 @@ def contact_solve(
         for c in contacts:
             ct.add_row(*[fmt.format(c[key] * scale) for _, key, scale, fmt in cols])
         console.print(ct)
+
+
+def _solve_wheelset(case: Path, as_json: bool, out: Optional[Path]) -> None:
+    """``contact solve`` of a wheelset case: both wheels, every contact; a table for a sweep."""
+    from railsim.commands.wheelset import solve_wheelset, write_sweep
+    from railsim.config.base import load_model
+    from railsim.config.contact import WheelsetCase
+
+    c = load_model(case, WheelsetCase)
+    c = c.model_copy(update={"wheelset": c.wheelset.resolve_paths(case.parent)})
+    res = solve_wheelset(c, str(case))
+    rows = res["rows"]
+    paths = []
+    if len(rows) > 1 or out is not None:
+        paths = write_sweep(res, out if out is not None else Path(case.stem))
+    if as_json:
+        sys.stdout.write(json.dumps(res, indent=2, default=float) + "\n")
+        return
+    console.print(f"{case.name}: {res['normal_model']} + {res['tangential_model']}, V = {res['speed']:g} m/s, "
+                  f"omega = {res['angular_velocity']:.4g} rad/s; track frame x forward, y left, z up", markup=False)
+    pose = Table(title="wheelset pose", padding=(0, 1))
+    for name in ("y mm", "z mm", "roll mrad", "yaw mrad", "status"):
+        pose.add_column(name, justify="right")
+    for r in rows:
+        pose.add_row(f"{r['y_mm']:.2f}", f"{r['z_mm']:.4f}", f"{r['roll_mrad']:.4f}", f"{r['yaw_mrad']:.2f}",
+                     r["status"])
+    console.print(pose)
+    for side in ("left", "right"):
+        cols = [("y mm", "y_mm", "{:.2f}", 1.0), ("Q kN", f"{side}_Q_N", "{:.2f}", 1e-3),
+                ("Y kN", f"{side}_Y_N", "{:.3f}", 1e-3), ("n", f"{side}_n_contacts", "{:.0f}", 1.0),
+                ("y_w mm", f"{side}_y_wheel_mm", "{:.2f}", 1.0), ("gamma deg", f"{side}_contact_angle_deg", "{:.1f}", 1.0),
+                ("N kN", f"{side}_N_N", "{:.2f}", 1e-3), ("Fx kN", f"{side}_Fx_N", "{:.3f}", 1e-3),
+                ("Fy kN", f"{side}_Fy_N", "{:.3f}", 1e-3), ("Mz Nm", f"{side}_Mz_Nm", "{:.2f}", 1.0)]
+        t = Table(title=f"{side} wheel (main contact: the largest normal force)", padding=(0, 1))
+        for col in cols:
+            t.add_column(col[0], justify="right")
+        for r in rows:
+            t.add_row(*[col[2].format(r[col[1]] * col[3]) for col in cols])
+        console.print(t)
+    bad = [r for r in rows if r["status"] != "ok"]
+    for r in bad:
+        console.print(f"y = {r['y_mm']:.2f} mm: {r['status']}", markup=False)
+    console.print("Fx, Fy, Mz: on the wheel in the main contact's frame; Q, Y: the wheel's forces on the rail "
+                  "(Y towards the field side); every contact and column: --json or the written table.", markup=False)
+    for p in paths:
+        console.print(f"wrote {p}", markup=False)
 
 
 @app.command("run")

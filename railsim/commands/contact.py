@@ -27,8 +27,12 @@ COLUMNS = [  # name, key in the static table, scale to the unit in the name
 ]
 
 
-def build_geometry(cfg: GeometryConfig, file: str | None = None, prefix: str = "") -> WheelsetGeometry:
-    """A :class:`WheelsetGeometry` from the configuration (profiles loaded and checked)."""
+def build_geometry(cfg, file: str | None = None, prefix: str = "", lateral_range: float | None = None) -> WheelsetGeometry:
+    """A :class:`WheelsetGeometry` from a placement configuration (profiles loaded and checked).
+
+    The profiles must cover lateral shifts up to ``lateral_range`` [m] (default: the
+    configuration's ``lateral_range_mm``, or 0).
+    """
     from railsim.errors import ProfileError
     from railsim.profiles import load_profile
 
@@ -47,7 +51,9 @@ def build_geometry(cfg: GeometryConfig, file: str | None = None, prefix: str = "
     geo = WheelsetGeometry((wl, wr), (rl, rr), r0=cfg.nominal_radius_mm / 1e3,
                            back_to_back=cfg.back_to_back_mm / 1e3, gauge=cfg.gauge_mm / 1e3,
                            inclination=cfg.inclination, flange_back=cfg.flange_back_mm / 1e3)
-    geo.check_lateral_range(cfg.lateral_range_mm / 1e3)
+    if lateral_range is None:
+        lateral_range = getattr(cfg, "lateral_range_mm", 0.0) / 1e3
+    geo.check_lateral_range(lateral_range)
     return geo
 
 
@@ -274,7 +280,7 @@ def solve_case(case: ContactCase, file: str | None = None) -> dict:
             out[k, c, L.XI], out[k, c, L.ETA], out[k, c, L.PHI] = (case.creepage.xi, case.creepage.eta,
                                                                     case.creepage.phi)
         strips = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
-        contact_forces(cz, np.zeros(6), case.speed, pmin, mp, *tables.args(), out, reg, strips, work, True)
+        contact_forces(cz, np.zeros(6), case.speed, pmin, mp, *tables.args(), out, reg, strips, work, True, False)
         return out, strips, float(out[k, :, L.FN][out[k, :, L.ACTIVE] > 0].sum())
 
     if case.approach is not None:

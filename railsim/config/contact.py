@@ -33,8 +33,8 @@ def parse_inclination(v) -> float:
     raise ValueError(f"expected a ratio like '1:40' or an angle in rad, got {v!r}")
 
 
-class GeometryConfig(StrictModel):
-    """Wheelset on track for the static contact geometry."""
+class PlacementConfig(StrictModel):
+    """Profiles and their placement: a wheelset on a pair of rails."""
 
     wheel: str = Field("S1002", description="wheel profile: standard name (S1002, MBench_S1002_v3) or file (.prw, .csv, .txt in mm)")
     rail: str = Field("60E1", description="rail profile: standard name (60E1, UIC60, 54E1, MBench_UIC60_v3) or file (.prr, .csv, .txt in mm)")
@@ -45,17 +45,12 @@ class GeometryConfig(StrictModel):
     flange_back_mm: float = Field(70.0, gt=0.0, lt=200.0, description="flange back to tape circle [mm] (70 for S1002)")
     gauge_mm: float = Field(1435.0, gt=900.0, lt=2000.0, description="track gauge 14 mm below the top of rail [mm]")
     inclination: float | str = Field("1:40", validate_default=True, description="rail inclination towards the track centre: '1:40', '1:20', 0 or an angle in rad")
-    lateral_range_mm: float = Field(10.0, gt=0.0, le=30.0, description="lateral shifts from -range to +range [mm]")
-    step_mm: float = Field(0.1, gt=0.0, le=2.0, description="step of the lateral shift [mm]")
-    yaw_mrad: float = Field(0.0, ge=-50.0, le=50.0, description="wheelset yaw (angle of attack) [mrad]")
-    conicity_amplitude_mm: float = Field(3.0, gt=0.0, le=20.0, description="amplitude for the EN 15302 equivalent conicity [mm]")
-
     @field_validator("inclination")
     @classmethod
     def _incl(cls, v):
         return parse_inclination(v)
 
-    def resolve_paths(self, base: Path) -> "GeometryConfig":
+    def resolve_paths(self, base: Path):
         """Make profile file paths relative to the YAML file's folder."""
         upd = {}
         for f in ("wheel", "rail", "wheel_right", "rail_right"):
@@ -63,6 +58,15 @@ class GeometryConfig(StrictModel):
             if v and (base / v).is_file():
                 upd[f] = str(base / v)
         return self.model_copy(update=upd)
+
+
+class GeometryConfig(PlacementConfig):
+    """Wheelset on track for the static contact geometry."""
+
+    lateral_range_mm: float = Field(10.0, gt=0.0, le=30.0, description="lateral shifts from -range to +range [mm]")
+    step_mm: float = Field(0.1, gt=0.0, le=2.0, description="step of the lateral shift [mm]")
+    yaw_mrad: float = Field(0.0, ge=-50.0, le=50.0, description="wheelset yaw (angle of attack) [mrad]")
+    conicity_amplitude_mm: float = Field(3.0, gt=0.0, le=20.0, description="amplitude for the EN 15302 equivalent conicity [mm]")
 
 
 class CurvatureGeometry(StrictModel):
@@ -139,3 +143,73 @@ class ContactCase(ContactModelOptions):
         if (self.normal_force is None) == (self.approach is None):
             raise ValueError("give exactly one of 'normal_force' [N] and 'approach' [m]")
         return self
+
+
+class LateralSweep(StrictModel):
+    """Lateral shifts from start to stop (inclusive) in steps [mm]."""
+
+    start: float = Field(ge=-30.0, le=30.0, description="first lateral shift [mm]")
+    stop: float = Field(ge=-30.0, le=30.0, description="last lateral shift [mm]")
+    step: float = Field(gt=0.0, le=10.0, description="step [mm]")
+
+    def values_mm(self) -> list[float]:
+        n = int(math.floor((self.stop - self.start) / self.step + 1e-9))
+        if n < 0:
+            raise ValueError("stop must not be below start")
+        if n > 10000:
+            raise ValueError(f"{n + 1} lateral shifts: at most 10001")
+        return [self.start + i * self.step for i in range(n + 1)]
+
+
+class WheelsetPlacement(PlacementConfig):
+    """The wheelset on its rails: lateral shift(s), yaw, and the vertical load or the pose."""
+
+    lateral_shift_mm: float | list[float] | LateralSweep = Field(
+        0.0, description="lateral shift of the wheelset [mm], + left: one value, a list, or {start, stop, step}")
+    yaw_mrad: float = Field(0.0, ge=-50.0, le=50.0, description="wheelset yaw [mrad] (+ turns the left end backwards, railsim.frames)")
+    wheel_load: float | list[float] | None = Field(
+        None, description="vertical force of each wheel on its rail [N] (one value, or [left, right]); the height and roll are solved")
+    height_mm: float | None = Field(None, description="axle centre above the top-of-rail plane [mm] (with roll_mrad instead of wheel_load)")
+    roll_mrad: float | None = Field(None, description="wheelset roll [mrad] (with height_mm)")
+
+    @model_validator(mode="after")
+    def _load_or_pose(self):
+        has_pose = self.height_mm is not None or self.roll_mrad is not None
+        if (self.wheel_load is None) == (not has_pose):
+            raise ValueError("give either 'wheel_load' [N] or both 'height_mm' and 'roll_mrad'")
+        if has_pose and (self.height_mm is None or self.roll_mrad is None):
+            raise ValueError("give both 'height_mm' and 'roll_mrad'")
+        if self.wheel_load is not None:
+            loads = self.wheel_load if isinstance(self.wheel_load, list) else [self.wheel_load]
+            if len(loads) not in (1, 2) or any(not (0.0 < q < 1e6) for q in loads):
+                raise ValueError("wheel_load: one or two forces between 0 and 1e6 N")
+        if isinstance(self.lateral_shift_mm, list) and not (1 <= len(self.lateral_shift_mm) <= 10001):
+            raise ValueError("lateral_shift_mm: a list of 1 to 10001 values")
+        return self
+
+    def shifts_mm(self) -> list[float]:
+        v = self.lateral_shift_mm
+        return v.values_mm() if isinstance(v, LateralSweep) else (list(v) if isinstance(v, list) else [v])
+
+    def loads(self) -> tuple[float, float] | None:
+        if self.wheel_load is None:
+            return None
+        q = self.wheel_load if isinstance(self.wheel_load, list) else [self.wheel_load]
+        return (q[0], q[-1])
+
+
+class WheelsetCase(ContactModelOptions):
+    """The wheelset contact problem (``railsim contact solve``, a file with a ``wheelset`` block).
+
+    Both wheels on their rails, every contact solved by the dynamics' kernel, creepages from
+    the kinematics (forward speed and the wheelset's angular velocity about its axle).
+    """
+
+    wheelset: WheelsetPlacement
+    material: MaterialConfig = MaterialConfig()
+    friction: float = Field(0.3, gt=0.0, le=2.0, description="friction coefficient mu")
+    speed: float = Field(2.0, gt=0.0, le=200.0, description="forward speed V of the wheelset [m/s]")
+    angular_velocity: float | None = Field(None, description="angular velocity about the axle [rad/s] (default from pitch_creepage)")
+    pitch_creepage: float = Field(0.0, ge=-1.0, le=1.0, description="1 - omega r0 / V: 0 rolls freely at the nominal radius")
+    normal_model: NormalName = Field("hertz", description="normal model (railsim.contact.registry)")
+    tangential_model: TangentialName = Field("fastsim", description="tangential model (railsim.contact.registry)")

@@ -88,12 +88,13 @@ def evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kcoef, htab, stab, out, 
     """
     nsamp = int(mp[L.M_NSAMP]) if mp[L.M_REGIONS] > 0.5 else 0
     status = search_wheelset(pose, wtab, rtab, gp, out, reg, nsamp, work)
-    contact_forces(pose[1], vel, V, gp[P_PROMINENCE], mp, kcoef, htab, stab, out, reg, strips, work, False)
+    contact_forces(pose[1], vel, V, gp[P_PROMINENCE], mp, kcoef, htab, stab, out, reg, strips, work, False,
+                   True)
     return status
 
 
 @njit(cache=True)
-def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, work, given_creepage):
+def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, work, given_creepage, damped):
     """Normal and tangential models on the contacts found by the search.
 
     ``cz`` is the wheelset centre's height (track frame) [m]; the lateral
@@ -101,7 +102,9 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, w
     creepages are read from the rows (``XI, ETA, PHI``) and the penetration
     velocity is zero (``railsim contact solve``); otherwise both come from the
     wheelset velocity ``vel`` (track frame, centre velocity and angular
-    velocity).
+    velocity). ``damped`` applies the normal models' damping (the dynamics);
+    a static problem (``contact solve``, the wheelset case) has none, and
+    Hunt-Crossley is then Hertz.
     """
     Es = mp[L.M_ESTAR]
     E = mp[L.M_E]
@@ -175,14 +178,15 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, w
                 phi = (wx * nx_ + wy * ny_ + wz * nz_) / Ve
             # damping of the normal force
             fac = 1.0
-            if ncode == L.N_HUNT_CROSSLEY:
+            if not damped:
+                pass
+            elif ncode == L.N_HUNT_CROSSLEY:
                 N = hunt_crossley(delta, ddot, d1 ** -1.5, mp[n0], mp[n0 + 1])
             elif ncode == L.N_KIK_PIOTROWSKI or ncode == L.N_KPEC:
                 fac = 1.0 + 1.5 * (1.0 - mp[n0]) * ddot / mp[n0 + 1]
                 if fac < 0.0:
                     fac = 0.0
-            elif ncode == L.N_CURVED_PATCH and not given_creepage:
-                # (a static problem has no penetration velocity: no damping, the elastic force)
+            elif ncode == L.N_CURVED_PATCH:
                 fac = damping_factor(ddot, mp[n0], mp[n0 + 1])
             ns = int(o[L.NSTRIP])
             if fac != 1.0:

@@ -56,7 +56,7 @@ def run_rows(model, out, reg, cz, strips=20, **opts):
     opts.setdefault("restitution", 1.0)  # the engine applies eq. 11 at ddelta = 0: factor (1 + c_e)/2
     mp = model_params(MAT, 0.3, model, "kalker_linear", normal_options=opts)
     S = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
-    contact_forces(cz, np.zeros(6), 10.0, 2e-6, mp, *ModelTables.shared().args(), out, reg, S, _WORK, True)
+    contact_forces(cz, np.zeros(6), 10.0, 2e-6, mp, *ModelTables.shared().args(), out, reg, S, _WORK, True, False)
     return out[0, 0], S[0]
 
 

@@ -49,7 +49,7 @@ def quadric(model, A, B, d, strips=20, samples=41, **opts):
     out, reg = _quadric_contact(A, B, d, samples)
     strips_ = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
     contact_forces(1.0 / (2 * A) - d, np.zeros(6), 10.0, 2e-6, mp, *ModelTables.shared().args(), out, reg,
-                   strips_, _WORK, True)
+                   strips_, _WORK, True, False)
     return out[0, 0]
 
 

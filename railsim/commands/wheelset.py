@@ -1,0 +1,213 @@
+"""The wheelset contact problem of ``railsim contact solve`` (a case file with a ``wheelset`` block).
+
+As the Manchester contact benchmark poses it (Shackleton & Iwnicki, VSD 46, 2008): a wheelset
+on its rails at a lateral shift and yaw, either at a given height and roll or carrying a given
+vertical load per wheel (the height and roll are then solved so that each wheel carries its
+load), rolling forward at speed V with an angular velocity about its axle; every contact of both
+wheels (tread and flange apart) is solved by the dynamics' kernel
+(:func:`railsim.contact.search.search_wheelset`, :func:`railsim.contact.engine.contact_forces`,
+without damping: a static problem), with the creepages from the kinematics.
+
+Frames and signs (:mod:`railsim.frames`): track frame x forward, y to the LEFT, z UP; the
+contact frame (t1 = x, t2 = n x t1, n from the rail into the wheel); creepages are wheel minus
+rail velocity over V; Fx, Fy, Mz act on the WHEEL in the contact frame; the ``rail_*`` forces
+are the forces ON THE RAIL in the track frame (the opposite of the wheel's contact force);
+Q = -rail_Fz (positive: the wheel presses down), Y = the rail's lateral force positive towards
+the field side (+y on the left wheel, -y on the right one), as in ``railsim run``.
+Mapping to CONTACT's frame (x forward, y to the right, z down): x stays, y and z change sign
+(for vectors: (x, y, z) -> (x, -y, -z)); a rotation about z (spin, Mz) changes sign with z.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from railsim.config.contact import WheelsetCase, model_options
+from railsim.contact import layout as L
+from railsim.contact.models import Material
+from railsim.errors import RailsimInputError
+
+SIDES = ("left", "right")
+
+
+def _status_text(st: int) -> str:
+    parts = []
+    if st & L.ST_NAN:
+        parts.append("non-finite pose")
+    if st & L.ST_LIFT_LEFT:
+        parts.append("left wheel lifts")
+    if st & L.ST_LIFT_RIGHT:
+        parts.append("right wheel lifts")
+    if st & L.ST_EDGE:
+        parts.append("contact at the edge of a profile (derailment)")
+    return ", ".join(parts) if parts else "ok"
+
+
+class _Evaluator:
+    """Search + contact models at a pose, without damping, creepages from the kinematics."""
+
+    def __init__(self, case: WheelsetCase, geo):
+        from railsim.contact.engine import work_size
+        from railsim.contact.registry import NORMAL_MODELS, ModelTables, model_params
+        from railsim.contact.search import P_PROMINENCE
+
+        self.geo = geo
+        mat = Material(E=case.material.youngs_modulus, nu=case.material.nu)
+        self.material = mat
+        self.mp = model_params(mat, case.friction, case.normal_model, case.tangential_model,
+                               model_options(case, case.normal_model), model_options(case, case.tangential_model))
+        self.nsamp = int(self.mp[L.M_NSAMP]) if NORMAL_MODELS[case.normal_model].region else 0
+        self.tables = ModelTables.shared()
+        self.work = np.zeros(work_size(geo.wtab.shape[1]))
+        self.pmin = float(geo.params[P_PROMINENCE])
+        self.V = case.speed
+        r0 = float(geo.r0.mean())
+        self.omega = case.angular_velocity if case.angular_velocity is not None else \
+            (1.0 - case.pitch_creepage) * case.speed / r0
+
+    def __call__(self, y, z, roll, yaw):
+        from railsim.contact.engine import contact_forces
+        from railsim.contact.search import search_wheelset
+
+        g = self.geo
+        out, reg = g.new_output(), g.new_regions()
+        strips = np.zeros((2, L.NSTRIPS_WHEEL, L.NSP))
+        st = search_wheelset(np.array([y, z, roll, yaw]), g.wtab, g.rtab, g.params, out, reg, self.nsamp,
+                             self.work)
+        ax, ay, az = -math.sin(yaw) * math.cos(roll), math.cos(yaw) * math.cos(roll), math.sin(roll)
+        vel = np.array([self.V, 0.0, 0.0, self.omega * ax, self.omega * ay, self.omega * az])
+        contact_forces(z, vel, self.V, self.pmin, self.mp, *self.tables.args(), out, reg, strips, self.work,
+                       False, False)
+        return out, strips, int(st)
+
+
+def _wheel_forces(out):
+    """Per wheel: the force of the wheel on the rail in the track frame (x, y, z) [N]."""
+    F = np.zeros((2, 3))
+    for k in range(2):
+        for c in range(L.MAXC):
+            o = out[k, c]
+            if o[L.ACTIVE] == 0.0:
+                continue
+            f = (o[L.FN] * o[[L.NX, L.NY, L.NZ]] + o[L.FX] * o[[L.T1X, L.T1Y, L.T1Z]]
+                 + o[L.FY] * o[[L.T2X, L.T2Y, L.T2Z]])
+            F[k] -= f
+    return F
+
+
+def _solve_pose(ev: _Evaluator, y, yaw, loads, file):
+    """Height and roll at which the wheels carry their vertical loads (Newton, finite differences)."""
+    geo = ev.geo
+    z, roll, _ = geo.rest(y, yaw)
+    # start below the rest pose by the Hertz approach of the load at a typical tread contact
+    z -= 6e-5 * (max(loads) / 1e5) ** (2.0 / 3.0) + 1e-5
+    target = np.array(loads)
+
+    def resid(z_, r_):
+        out, _, st = ev(y, z_, r_, yaw)
+        return -_wheel_forces(out)[:, 2] - target  # Q of each wheel minus its load
+
+    h = 1e-7
+    for it in range(60):
+        f = resid(z, roll)
+        if np.all(np.abs(f) <= 1e-7 * target):
+            return z, roll, it
+        fz = (resid(z + h, roll) - f) / h
+        fr = (resid(z, roll + h) - f) / h
+        J = np.column_stack([fz, fr])
+        try:
+            dz, dr = np.linalg.solve(J, -f)
+        except np.linalg.LinAlgError:
+            break
+        # limit the step: the force grows as the approach to the power 1.5, and contacts jump
+        lim = 2e-5
+        s = max(abs(dz) / lim, abs(dr) / (lim / 0.75), 1.0)
+        z += dz / s
+        roll += dr / s
+    f = resid(z, roll)
+    if np.all(np.abs(f) <= 1e-4 * target):
+        return z, roll, -1
+    raise RailsimInputError(f"the wheelset cannot carry the wheel loads at lateral shift {y * 1e3:.3f} mm "
+                            f"(residual {f[0]:.3g}, {f[1]:.3g} N)", file=file, field="wheelset.wheel_load")
+
+
+def solve_wheelset(case: WheelsetCase, file: str | None = None) -> dict:
+    """Solve the wheelset case at every lateral shift; returns ``{"rows": [...], "contacts": [...]}``.
+
+    ``rows``: one flat dict per lateral shift (SI units; per wheel totals and its main contact,
+    the one with the largest normal force, and a second contact if any); ``contacts``: every
+    contact of every shift with all contact-row fields.
+    """
+    from railsim.commands.contact import build_geometry
+
+    w = case.wheelset
+    shifts = w.shifts_mm()
+    geo = build_geometry(w, file, prefix="wheelset.", lateral_range=max(abs(s) for s in shifts) / 1e3)
+    ev = _Evaluator(case, geo)
+    yaw = w.yaw_mrad / 1e3
+    loads = w.loads()
+    rows, contacts = [], []
+    for y_mm in shifts:
+        y = y_mm / 1e3
+        if loads is not None:
+            z, roll, _ = _solve_pose(ev, y, yaw, loads, file)
+        else:
+            z, roll = w.height_mm / 1e3, w.roll_mrad / 1e3
+        out, strips, st = ev(y, z, roll, yaw)
+        F = _wheel_forces(out)
+        row = {"y_mm": y_mm, "z_mm": z * 1e3, "roll_mrad": roll * 1e3, "yaw_mrad": w.yaw_mrad,
+               "status": _status_text(st), "status_bits": st}
+        for k, side in enumerate(SIDES):
+            sig = 1.0 if k == 0 else -1.0
+            act = [c for c in range(L.MAXC) if out[k, c, L.ACTIVE] > 0]
+            act.sort(key=lambda c: -out[k, c, L.FN])
+            row[f"{side}_n_contacts"] = len(act)
+            row[f"{side}_Q_N"] = -F[k, 2]
+            row[f"{side}_Y_N"] = sig * F[k, 1]
+            row[f"{side}_rail_Fx_N"], row[f"{side}_rail_Fy_N"], row[f"{side}_rail_Fz_N"] = F[k]
+            row[f"{side}_Mz_Nm"] = float(sum(out[k, c, L.MZ] for c in act))
+            for j, tag in ((0, ""), (1, "2")):
+                o = out[k, act[j]] if j < len(act) else None
+                for name, f, scale in (("y_wheel_mm", L.Y_W, 1e3), ("y_rail_mm", L.Y_R, 1e3),
+                                       ("contact_angle_deg", L.GAMMA, 180 / math.pi), ("x_lead_mm", L.X, 1e3),
+                                       ("xi", L.XI, 1.0), ("eta", L.ETA, 1.0), ("phi_per_m", L.PHI, 1.0),
+                                       ("N_N", L.FN, 1.0), ("Fx_N", L.FX, 1.0), ("Fy_N", L.FY, 1.0),
+                                       ("Mz_Nm", L.MZ, 1.0), ("a_mm", L.A, 1e3), ("b_mm", L.B, 1e3),
+                                       ("p_max_MPa", L.PMAX, 1e-6)):
+                    if tag and name not in ("y_wheel_mm", "contact_angle_deg", "N_N", "Fx_N", "Fy_N"):
+                        continue
+                    row[f"{side}{tag}_{name}"] = float(o[f] * scale) if o is not None else math.nan
+            for c in act:
+                o = out[k, c]
+                d = {L.FIELD_NAMES[f]: float(o[f]) for f in sorted(L.FIELD_NAMES)}
+                fr = -(o[L.FN] * o[[L.NX, L.NY, L.NZ]] + o[L.FX] * o[[L.T1X, L.T1Y, L.T1Z]]
+                       + o[L.FY] * o[[L.T2X, L.T2Y, L.T2Z]])
+                d.update({"y_mm": y_mm, "side": side, "slot": c, "rail_Fx": float(fr[0]), "rail_Fy": float(fr[1]),
+                          "rail_Fz": float(fr[2])})
+                contacts.append(d)
+        rows.append(row)
+    return {"rows": rows, "contacts": contacts, "normal_model": case.normal_model,
+            "tangential_model": case.tangential_model, "speed": case.speed, "angular_velocity": ev.omega,
+            "friction": case.friction, "E": ev.material.E, "nu": ev.material.nu}
+
+
+def write_sweep(res: dict, out_stem) -> list:
+    """The rows as CSV and Parquet (``<stem>.csv``, ``<stem>.parquet``, units in the column names)."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    stem = Path(out_stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    cols = {k: [r[k] for r in res["rows"]] for k in res["rows"][0]}
+    meta = {k: str(v) for k, v in res.items() if k not in ("rows", "contacts")}
+    meta["frames"] = ("track frame x forward, y left, z up; rail_* = force on the rail; Fx, Fy, Mz on the wheel "
+                      "in the contact frame; Q = -rail_Fz; Y towards the field side")
+    table = pa.table(cols).replace_schema_metadata(meta)
+    csv_path, pq_path = stem.with_suffix(".csv"), stem.with_suffix(".parquet")
+    pacsv.write_csv(table, csv_path)
+    pq.write_table(table, pq_path)
+    return [csv_path, pq_path]
