@@ -325,4 +325,13 @@ def solve_case(case: ContactCase, file: str | None = None) -> dict:
     res["E"] = mat.E
     res["G"] = mat.G
     res["nu"] = mat.nu
+    check_finite(res, file)
     return res
+
+
+def check_finite(res: dict, file: str | None = None) -> None:
+    """Refuse a result with a NaN or infinite number (never print garbage with exit code 0)."""
+    bad = [k for k, v in res.items() if isinstance(v, float) and not math.isfinite(v)]
+    if bad:
+        raise RailsimInputError(f"the solution is not finite ({', '.join(f'{k} = {res[k]}' for k in bad[:4])}): "
+                                "the case is outside what the models can solve", file=file, field=bad[0])

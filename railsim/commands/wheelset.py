@@ -141,7 +141,7 @@ def solve_wheelset(case: WheelsetCase, file: str | None = None) -> dict:
     the one with the largest normal force, and a second contact if any); ``contacts``: every
     contact of every shift with all contact-row fields.
     """
-    from railsim.commands.contact import build_geometry
+    from railsim.commands.contact import build_geometry, check_finite
 
     w = case.wheelset
     shifts = w.shifts_mm()
@@ -188,6 +188,11 @@ def solve_wheelset(case: WheelsetCase, file: str | None = None) -> dict:
                 d.update({"y_mm": y_mm, "side": side, "slot": c, "rail_Fx": float(fr[0]), "rail_Fy": float(fr[1]),
                           "rail_Fz": float(fr[2])})
                 contacts.append(d)
+        # every number must be finite, except the fields of a contact that is not there (NaN)
+        present = {side: row[f"{side}_n_contacts"] for side in SIDES}
+        check_finite({k: v for k, v in row.items()
+                      if not (k.startswith(("left2_", "right2_"))
+                              or (k.split("_")[0] in present and present[k.split("_")[0]] == 0))}, file)
         rows.append(row)
     return {"rows": rows, "contacts": contacts, "normal_model": case.normal_model,
             "tangential_model": case.tangential_model, "speed": case.speed, "angular_velocity": ev.omega,

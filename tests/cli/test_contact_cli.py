@@ -103,3 +103,27 @@ def test_schema_export(tmp_path):
     s = json.loads((tmp_path / "contact_case.schema.json").read_text())
     assert s["additionalProperties"] is False
     assert "track.schema.json" in {p.name for p in tmp_path.iterdir()}
+
+
+@pytest.mark.parametrize("text,field", [
+    ("geometry: {type: curvatures, A: 1.0, B: 2.0}\nnormal_force: 1.0e5\ncreepage: {xi: .nan}\n", "creepage.xi"),
+    ("geometry: {type: curvatures, A: 1.0, B: 2.0}\nnormal_force: .inf\n", "normal_force"),
+    ("geometry: {type: curvatures, A: .inf, B: 2.0}\nnormal_force: 1.0e5\n", "geometry.A"),
+    ("geometry: {type: curvatures, A: 1.0, B: 2.0}\nnormal_force: 1.0e5\nfriction: .nan\n", "friction"),
+])
+def test_non_finite_numbers_refused(tmp_path, text, field):
+    """NaN and infinite numbers are refused with the field named (exit 2), never solved to NaN."""
+    case = tmp_path / "nf.yaml"
+    case.write_text(text)
+    res = runner.invoke(app, ["contact", "solve", str(case), "--json"])
+    assert res.exit_code == 2, res.output
+    assert f"field '{field}'" in res.output and "finite" in res.output
+
+
+def test_non_finite_result_is_an_error():
+    from railsim.commands.contact import check_finite
+    from railsim.errors import RailsimInputError
+
+    check_finite({"N": 1.0, "name": "x"})  # finite: nothing
+    with pytest.raises(RailsimInputError, match="not finite"):
+        check_finite({"N": float("nan"), "Fx": 1.0}, "case.yaml")
