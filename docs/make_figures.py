@@ -9,6 +9,10 @@ Run:  python docs/make_figures.py [--quick]
   wheel of the leading wheelset over the run and the patch shapes at t = 1, 6, 20, 36.4 s
   (``railsim plot patches``).
 
+* the Manchester contact benchmark's wheelset case (``cases/mbench_wheelset_sweep.yaml`` at
+  0.1 mm steps): creep forces of the main contact of both wheels against the lateral shift for
+  each tangential model, and the contact angle (``railsim contact solve`` on a wheelset case).
+
 The MCAP files go to a temporary folder; only the PNGs are kept. ``--quick`` skips the
 10 km/h R = 100 m pair (the slowest runs).
 """
@@ -30,7 +34,65 @@ def sh(*args):
     subprocess.run([str(a) for a in args], check=True, cwd=ROOT)
 
 
+def mbench_creep_forces(path):
+    """Creep forces of the benchmark sweep for each tangential model, both wheels, against the shift."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from railsim.commands.wheelset import solve_wheelset
+    from railsim.config.base import load_model
+    from railsim.config.contact import WheelsetCase
+
+    case_file = ROOT / "cases" / "mbench_wheelset_sweep.yaml"
+    base = load_model(case_file, WheelsetCase)
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True, constrained_layout=True)
+    styles = {"kalker_linear": ("tab:gray", ":"), "fastsim": ("tab:blue", "-"), "polach": ("tab:red", "--")}
+    lims = [(0.0, 0.0), (0.0, 0.0)]
+    for model, (col, ls) in styles.items():
+        data = base.model_dump()
+        data["wheelset"]["lateral_shift_mm"] = {"start": 0.0, "stop": 10.0, "step": 0.1}
+        data["tangential_model"] = model
+        ws = WheelsetCase.model_validate(data)
+        ws = ws.model_copy(update={"wheelset": ws.wheelset.resolve_paths(case_file.parent)})
+        rows = solve_wheelset(ws, str(case_file))["rows"]
+        y = np.array([r["y_mm"] for r in rows])
+        for k, side in enumerate(("left", "right")):
+            ax = axes[0, k]
+            ax.plot(y, [r[f"{side}_Fx_N"] / 1e3 for r in rows], color=col, ls=ls, label=f"{model}: Fx")
+            ax.plot(y, [r[f"{side}_Fy_N"] / 1e3 for r in rows], color=col, ls=ls, lw=2.5, alpha=0.6,
+                    label=f"{model}: Fy")
+            ax.set_title(f"{side} wheel, main contact (largest normal force)", fontsize=10)
+            ax.set_ylabel("creep force on the wheel, contact frame [kN]")
+            ax.grid(alpha=0.3)
+            if model != "kalker_linear":
+                vals = [r[f"{side}_{c}_N"] / 1e3 for r in rows for c in ("Fx", "Fy")]
+                lims[k] = (min(lims[k][0], min(vals)), max(lims[k][1], max(vals)))
+            if model == "fastsim":
+                ax2 = axes[1, k]
+                ax2.plot(y, [r[f"{side}_contact_angle_deg"] for r in rows], "k-", label="contact angle")
+                ax2.set_ylabel("contact angle of the main contact [deg]")
+                ax2.set_xlabel("lateral shift of the wheelset y [mm] (+ left)")
+                ax2.grid(alpha=0.3)
+                ax3 = ax2.twinx()
+                ax3.plot(y, [r[f"{side}_Y_N"] / 1e3 for r in rows], "g-", label="Y on the rail")
+                ax3.set_ylabel("Y: lateral force on the rail, + field side [kN]", color="g")
+    for k in range(2):  # Kalker's linear theory is not bounded by friction: it leaves the axes
+        lo, hi = lims[k]
+        pad = 0.15 * (hi - lo)
+        axes[0, k].set_ylim(lo - pad, hi + pad)
+    axes[0, 0].legend(fontsize=7, ncol=3, loc="upper left")
+    fig.suptitle("Manchester contact benchmark case: S1002 on UIC60 (1:40), 10 kN per wheel, mu 0.3, V 2 m/s, "
+                 "free rolling at r0, Hertz", fontsize=10)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    print("wrote", path)
+
+
 def main(quick: bool = False):
+    mbench_creep_forces(DOCS / "mbench_creep_forces.png")
     exe = shutil.which("railsim") or "railsim"
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -54,4 +116,7 @@ def main(quick: bool = False):
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv[1:])
+    if "--mbench" in sys.argv[1:]:
+        mbench_creep_forces(DOCS / "mbench_creep_forces.png")
+    else:
+        main(quick="--quick" in sys.argv[1:])
