@@ -14,19 +14,11 @@ from railsim.results import RunWriter, read_run
 from railsim.results import schema as S
 from railsim.results.writer import encode_strips
 
-from tests.replay.test_replay import _chunks, _isolated_env, _rows, _verify
+from tests.replay.test_replay import _chunks, _rows, _verify, no_home_writes  # noqa: F401 (autouse fixture)
 
 ROOT = Path(__file__).resolve().parents[2]
 SCEN = ROOT / "scenarios" / "seed001_R450.yaml"
 MODELS = ("kik_piotrowski", "curved_patch")
-
-
-@pytest.fixture(autouse=True)
-def no_home_writes(tmp_path, monkeypatch):
-    env = _isolated_env(tmp_path)
-    for k, v in env.items():
-        monkeypatch.setenv(k, v)
-    yield Path(env["HOME"])
 
 
 @pytest.fixture(scope="module")
