@@ -138,6 +138,11 @@ def default_start_station(vehicle) -> float:
     return 0.5 - min(w.x for w in vehicle.wheelsets)
 
 
+#: right-hand sides one DOPRI5 step may take (7 per attempt) before the stall guard acts
+_STALL_CALLS = 7 * 12
+#: decades the guard may lower DOPRI5's minimum step size for one step
+_STALL_DECADES = 3
+
 def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> dict:
     """Run one scenario file; stream results to MCAP; return the summary record.
 
@@ -202,7 +207,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
     aoa = np.zeros(nws)
     dt_out = 1.0 / sc.output.rate_hz
     state = {"next_out": 0.0, "stop": None, "message": "", "wall0": time.perf_counter(), "last_prog": 0.0,
-             "steps": 0, "t": 0.0}
+             "steps": 0, "t": 0.0, "calls_at_step": 0, "floor_lowered": 0, "floor_events": 0}
     max_aoa = np.zeros(nws)
     max_lat = np.zeros(nws)
     max_yq = np.zeros(nws)
@@ -270,6 +275,11 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
 
     def post_step(mbs, t):
         state["t"] = t
+        state["calls_at_step"] = model.calls
+        if state["floor_lowered"]:
+            # the step was accepted below the floor: restore it for the next one
+            mbs.sys["dynamicSolver"].it.minStepSize = sc.solver.dopri_min_step
+            state["floor_lowered"] = 0
         if t + 1e-12 >= state["next_out"]:
             state["next_out"] += dt_out
             if not sample(t):
@@ -287,6 +297,34 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
             state["last_prog"] = wall
             progress({"t": t, "T": T_end, "distance": model.drive_station - s_drive0, "rtf": t / max(wall, 1e-9)})
         return True
+
+    def dopri_watch():
+        """Guard against Exudyn's DOPRI5 retrying one step forever at its minimum step size.
+
+        Exudyn 1.13 (``CSolverExplicit::Newton``) accepts a step whose error
+        exceeds the tolerance at ``minimumStepSize`` only the first time (the
+        same flag gates its warning); from then on such a step is rejected and
+        retried with the same step size, without end. When one step has taken
+        more than ``_STALL_CALLS`` right-hand sides, the floor is lowered ten
+        times for that step (restored when it is accepted), at most
+        ``_STALL_DECADES`` times; then the run stops with a solver error.
+        """
+        if model.calls - state["calls_at_step"] < _STALL_CALLS:
+            return
+        it = model.mbs.sys["dynamicSolver"].it
+        if it.currentStepSize > it.minStepSize * (1.0 + 1e-9):
+            return  # ordinary rejections above the floor
+        if state["floor_lowered"] >= _STALL_DECADES:
+            state["stall"] = (
+                f"DOPRI5 cannot meet solver.dopri_tolerance = {sc.solver.dopri_tolerance:g} at t = "
+                f"{it.currentTime:.6f} s even with the step {it.currentStepSize:.1e} s "
+                f"(solver.dopri_min_step = {sc.solver.dopri_min_step:g} s lowered "
+                f"{_STALL_DECADES} decades): raise the tolerance or use solver.method: RK44")
+            raise RuntimeError(state["stall"])
+        it.minStepSize *= 0.1
+        state["floor_lowered"] += 1
+        state["floor_events"] += 1
+        state["calls_at_step"] = model.calls
 
     T_end = min(T, T_track)
     ss = exu.SimulationSettings()
@@ -307,6 +345,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
         # the contact forces are only piecewise smooth (contact jumps between tread and flange):
         # without a floor the error control shrinks the step without end
         ti.minimumStepSize = sc.solver.dopri_min_step
+        model.watch = dopri_watch
     if sc.solver.method == "GeneralizedAlpha":
         ti.newton.absoluteTolerance = sc.solver.newton_tolerance
         ti.newton.relativeTolerance = 1e-6
@@ -326,7 +365,8 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
     except Exception as exc:  # the solver failed: keep what was written
         error = exc
         state["stop"] = "solver error"
-        state["message"] = f"{type(exc).__name__}: {exc}"
+        # the stall guard's own message, not Exudyn's wrapping of it
+        state["message"] = state.get("stall") or f"{type(exc).__name__}: {exc}"
     finally:
         if old is not None:
             signal.signal(signal.SIGINT, old)
@@ -345,6 +385,7 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
                "real_time_factor": t_end / wall if wall > 0 else 0.0,
                "wall_per_simulated_second": wall / t_end if t_end > 0 else float("nan"),
                "time_step": h, "rhs_calls": model.calls,
+               "dopri_floor_lowered": state["floor_events"] if sc.solver.method == "DOPRI5" else None,
                "calls_per_step": model.calls / max(1, round(t_end / h)) if sc.solver.method == "RK44" else None,
                "output": str(out_path), "speed_m_s": V}
     for i, n in enumerate(model.wheelset_names):

@@ -313,6 +313,8 @@ class VehicleModel:
         self.work = np.zeros(work_size(nw))
         self.f = np.zeros(6 * n)
         self.calls = 0
+        #: called every 64th right-hand side (the run's DOPRI5 stall guard); None: nothing
+        self.watch = None
         self.last_status = 0
 
         ncoord = 6 * n
@@ -336,6 +338,8 @@ class VehicleModel:
 
             def force(mbs_, t, itemNumber, q, q_t):
                 self.calls += 1
+                if self.watch is not None and (self.calls & 63) == 0:
+                    self.watch()
                 self.last_status |= kernel(np.fromiter(q, np.float64, ncoord), np.fromiter(q_t, np.float64, ncoord),
                                            *args)
                 return fvec

@@ -254,3 +254,22 @@ def test_blown_up_integration_stops_as_diverged(tmp_path):
     assert s["stop_reason"] == "diverged" and "solver.step" in s["stop_message"]
     r = read_run(out)
     assert r.stop_reason == "diverged" and not r.truncated
+
+
+def test_dopri5_steps_past_its_minimum_step_size(tmp_path):
+    """Exudyn's DOPRI5 accepts a step at its minimum step size only once per run and then
+    retries such a step forever (CSolverExplicit::Newton, Exudyn 1.13). With a floor far above
+    what the tolerance needs, the run's guard lowers the floor step by step and the run ends;
+    where three decades are not enough it stops with a solver error naming the settings, and
+    the file holds the run up to there."""
+    base = ["duration=0.02", "initial_lateral_offset=0.002", "speed.value=30", "speed.unit=m/s",
+            "solver.method=DOPRI5", "solver.dopri_min_step=1e-3"]
+    out = tmp_path / "d.mcap"
+    s = run_scenario(SCEN / "hunting_straight.yaml", out, base + ["solver.dopri_tolerance=1e-8"])
+    assert s["stop_reason"] == "completed" and s["dopri_floor_lowered"] > 0
+    assert read_run(out).t[-1] == pytest.approx(0.02)
+    s = run_scenario(SCEN / "hunting_straight.yaml", out, base + ["solver.dopri_tolerance=1e-12", "output.rate_hz=10000"])
+    assert s["stop_reason"] == "solver error"
+    assert s["stop_message"].startswith("DOPRI5 cannot meet solver.dopri_tolerance = 1e-12")
+    r = read_run(out)
+    assert r.stop_reason == "solver error" and not r.truncated and 0 < r.t[-1] < 0.02
