@@ -1,7 +1,7 @@
 """FASTSIM on a strip patch (``fastsim_strips``) against independent truths:
 the elliptic FASTSIM it must reproduce, Kalker's linear theory, closed-form
-integrals of the simplified theory in the adhesion limit, mu N at full
-sliding, and statics/symmetry."""
+integrals of the simplified theory in the adhesion limit, mu N and the
+Coulomb full-slip integral at full sliding, and statics/symmetry."""
 
 import numpy as np
 import pytest
@@ -138,13 +138,60 @@ def test_full_sliding_mu_n(patch_name, nx):
         assert f[0] == 0.0
         assert_allclose(f[1], -s * MU * nj.sum(), rtol=tol)
         assert_allclose(go, -s * MU * nj, rtol=tol)
-    # combined: magnitude mu N, direction -(xi/L1, eta/L2) (FASTSIM slides along
-    # the trial traction, see fastsim's docstring)
+    # combined: magnitude mu N, direction opposite the creepage (Coulomb; the
+    # scaled-back trial of Kalker's FASTSIM slid along -(xi/L1, eta/L2), 2.2 deg
+    # off here). Left at creepage 5: the elastic part of the slip, measured
+    # 2e-7 to 3e-6 rad, ~1/creepage.
     xi, eta = 3.0, -4.0
     f = _run(patch, xi, eta, 0.0, nx)[0]
     assert_allclose(np.hypot(f[0], f[1]), MU * nj.sum(), rtol=tol)
-    d = np.array([xi / L1, eta / L2])
-    assert_allclose(f[:2] / np.hypot(f[0], f[1]), -d / np.hypot(*d), atol=1e-12)
+    assert_allclose(f[:2] / np.hypot(f[0], f[1]), [-0.6, 0.8], atol=1e-5)
+
+
+def _coulomb_full_slip(patch, xi, eta, phi, dxi, m=400):
+    """Full-slip (Coulomb) forces and moment of a strip patch in plain numpy:
+    per strip, -mu p_n w/|w| with the rigid slip w = (xi + dxi_j - phi y_j,
+    eta + phi x), integrated in x by the Gauss-Chebyshev rule of the second
+    kind (weight sqrt(1 - x^2/xl^2), the pressure's shape)."""
+    y, w, xl, p0 = patch
+    k = np.arange(1, m + 1)
+    t = np.cos(k * np.pi / (m + 1))
+    wt = np.pi / (m + 1) * np.sin(k * np.pi / (m + 1)) ** 2
+    f = np.zeros(3)
+    for j in range(len(y)):
+        x = xl[j] * t
+        wx = xi + dxi[j] - phi * y[j]
+        wy = eta + phi * x
+        ww = np.hypot(wx, wy)
+        px = -MU * p0[j] * wx / ww
+        py = -MU * p0[j] * wy / ww
+        c = wt * xl[j] * w[j]
+        f += [np.sum(c * px), np.sum(c * py), np.sum(c * (x * py - y[j] * px))]
+    return f
+
+
+# 3b. Full sliding with spin and per-strip creepage on the non-elliptic patch
+# against the Coulomb full-slip integral. The sliding cells follow the true
+# kinematics (rigid slip at the cell midpoint on L1, L2), so the direction and
+# Mz converge to it as the creepages grow (the rest is the elastic part of the
+# slip, ~1/creepage). Measured (nx = 10, 20): 0.203, 0.184 deg and Mz +0.1,
+# +0.7 % at 4 (0.05, -0.03, 3); 0.068, 0.052 deg, Mz -0.8, -0.2 % at 16 (0.05,
+# -0.03, 3); Kalker's scaled-back trial there: 2.6, 1.6 deg and Mz -50, -58 %.
+# |F| = mu N up to the midpoint rule in x (0.31 nx^-1.5).
+@pytest.mark.parametrize("nx", [10, 20])
+def test_full_sliding_with_spin_against_coulomb_integral(nx):
+    patch = _two_patches()
+    n = len(patch[0])
+    dxi0 = 2e-3 * np.sin(np.arange(n))
+    errs = []
+    for s in (4.0, 16.0):
+        xi, eta, phi, dxi = 0.05 * s, -0.03 * s, 3.0 * s, s * dxi0
+        f = _run(patch, xi, eta, phi, nx, dxi)[0]
+        ref = _coulomb_full_slip(patch, xi, eta, phi, dxi)
+        errs.append(abs(np.degrees(np.arctan2(f[1], f[0]) - np.arctan2(ref[1], ref[0]))))
+        assert_allclose(np.hypot(*f[:2]), np.hypot(*ref[:2]), rtol=0.4 * nx**-1.5)
+        assert_allclose(f[2], ref[2], rtol=0.015)
+    assert errs[0] < 0.3 and errs[1] < 0.1 and errs[1] < errs[0] / 2.5
 
 
 def test_saturation_monotone_and_bounded():

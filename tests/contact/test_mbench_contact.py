@@ -9,8 +9,9 @@ wheel is CONTACT's right wheel) with Hertz + FASTSIM 20 x 20 through the dynamic
 Tolerances: the contact angle is geometry (0.3 deg); the normal force Hertz's load split
 (0.5 %); the creep forces of FASTSIM against the exact theory within 3 % (Kalker's simplified
 theory is a few per cent off the exact one at these near-saturated creepages: |F|/(mu N) is
-0.94-0.99 here). The force components are an expected failure until FASTSIM's full-slip
-direction is fixed (see the xfail reason). Three shifts sit on the profiles' contact jumps (0, 0.5 and 5 mm, the ones
+0.94-0.99 here). Before FASTSIM's sliding cells followed Coulomb's law in the slip direction
+(issue 8 §3), the saturated resultant pointed along (C11 xi, C22 eta): Fx was 14 % off
+CONTACT, Y 4.5 % of mu N. Three shifts sit on the profiles' contact jumps (0, 0.5 and 5 mm, the ones
 CONTACT's example picks) where the contact point, and with it every force, depends on details
 below the resolution of either model; they are compared only for the load carried.
 """
@@ -81,12 +82,6 @@ def test_contact_point_against_contact_exact_solver(solved, ours, theirs):
         assert ft == pytest.approx(np.hypot(c["fx_N"], c["fs_N"]), rel=0.03), (r["y_mm"], "|F_t|")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FASTSIM's full-slip direction (issue 8 §3): with three flexibilities the saturated resultant "
-    "points along (C11 xi, C22 eta), not along the slip; near saturation this moves force between "
-    "Fx and Fs (Fx up to 14 % off CONTACT, Y 4.5 % of mu N, and through the creep force's vertical "
-    "part N 1.2 %). A per-cell slip-direction solve brings them to 1.8 %, 1.7 % and 0.08 % but is "
-    "not merged yet (see README, status)"))
 @pytest.mark.parametrize("ours,theirs", [("left", "right"), ("right", "left")])
 def test_forces_against_contact_exact_solver(solved, ours, theirs):
     pairs, mirror = _pairs(solved, ours, theirs)
