@@ -160,6 +160,7 @@ def contact_solve(
     case: Path = typer.Argument(..., help="YAML contact case (geometry, material, load, creepages, models)."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON (SI units)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Wheelset sweep: table stem (writes STEM.csv and STEM.parquet; default: the case name in the working folder)."),
+    plots: Optional[Path] = typer.Option(None, "--plots", help="Exact solver: write PNGs of pressure, traction vectors, adhesion/slip map and frictional power density of each contact into this folder."),
 ):
     """Solve one contact problem, or the wheelset contact problem of a case with a ``wheelset`` block."""
     from railsim.commands.contact import solve_case
@@ -174,6 +175,15 @@ def contact_solve(
     if c.geometry.type == "profiles":
         c = c.model_copy(update={"geometry": c.geometry.resolve_paths(case.parent)})
     res = solve_case(c, str(case))
+    fields = res.pop("_fields", None)
+    if plots is not None:
+        if fields is None:
+            raise RailsimInputError("--plots draws the exact solver's fields: set normal_model and tangential_model "
+                                    "to 'exact'", file=str(case), field="normal_model")
+        from railsim.commands.exact_case import write_plots
+
+        for p in write_plots(res | {"_fields": fields}, plots, case.stem):
+            typer.echo(f"wrote {p}", err=as_json)
     if as_json:
         sys.stdout.write(json.dumps(res, indent=2) + "\n")
         return

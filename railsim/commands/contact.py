@@ -299,6 +299,12 @@ def solve_case(case: ContactCase, file: str | None = None) -> dict:
     from railsim.contact.engine import contact_forces, work_size
     from railsim.contact.registry import NORMAL_MODELS, ModelTables, model_params
 
+    if case.normal_model == "exact":
+        from railsim.commands.exact_case import solve_exact_case
+
+        res = solve_exact_case(case, file)
+        check_finite({k: v for k, v in res.items() if k != "_fields"}, file)
+        return res
     mat = Material(E=case.material.youngs_modulus, nu=case.material.nu)
     mp = model_params(mat, case.friction, case.normal_model, case.tangential_model,
                       model_options(case, case.normal_model), model_options(case, case.tangential_model))

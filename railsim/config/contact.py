@@ -14,8 +14,8 @@ from typing import Annotated, Literal, Union
 from pydantic import Field, create_model, field_validator, model_validator
 
 from railsim.config.base import StrictModel
-from railsim.contact.registry import (FastsimOptions, NormalName, PolachOptions,  # noqa: F401 (re-exported)
-                                      TangentialName, options_fields)
+from railsim.contact.registry import (CaseNormalName, CaseTangentialName, ExactOptions,  # noqa: F401
+                                      FastsimOptions, NormalName, PolachOptions, TangentialName, options_fields)
 
 
 def parse_inclination(v) -> float:
@@ -138,14 +138,18 @@ class ContactCase(ContactModelOptions):
     approach: float | None = Field(None, gt=0.0, lt=0.005, description="approach (penetration) [m]")
     creepage: Creepage = Creepage()
     friction: float = Field(0.3, gt=0.0, le=2.0, description="friction coefficient mu")
-    speed: float = Field(20.0, gt=0.0, description="rolling speed [m/s] (Polach's falling friction)")
-    normal_model: NormalName = Field("hertz", description="normal model (railsim.contact.registry)")
-    tangential_model: TangentialName = Field("fastsim", description="tangential model (railsim.contact.registry)")
+    speed: float = Field(20.0, gt=0.0, description="rolling speed [m/s] (Polach's falling friction; the exact solver's frictional power)")
+    normal_model: CaseNormalName = Field("hertz", description="normal model (railsim.contact.registry; 'exact': Kalker's exact theory)")
+    tangential_model: CaseTangentialName = Field("fastsim", description="tangential model (railsim.contact.registry; 'exact': Kalker's exact theory)")
+    exact: ExactOptions = Field(default_factory=ExactOptions, description="options of the exact solver (normal_model and tangential_model 'exact')")
 
     @model_validator(mode="after")
     def _force_or_approach(self):
         if (self.normal_force is None) == (self.approach is None):
             raise ValueError("give exactly one of 'normal_force' [N] and 'approach' [m]")
+        if (self.normal_model == "exact") != (self.tangential_model == "exact"):
+            raise ValueError("the exact solver solves the normal and the tangential problem together: "
+                             "set both normal_model and tangential_model to 'exact'")
         return self
 
 

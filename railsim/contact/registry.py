@@ -74,6 +74,14 @@ class PolachOptions(StrictModel):
     B: float = Field(0.0, ge=0.0, description="coefficient of exponential friction decrease [s/m]")
 
 
+class ExactOptions(StrictModel):
+    nx: int = Field(48, ge=8, le=400, description="elements of the potential contact area along the rolling direction")
+    ny: int = Field(48, ge=8, le=400, description="elements across it")
+    margin: float = Field(1.25, ge=1.0, le=4.0, description="potential contact area over the rigid overlap (or Hertz ellipse), per direction")
+    tolerance: float = Field(1e-8, gt=0.0, le=1e-2, description="relative convergence tolerance of the normal and tangential solvers")
+    max_iter: int = Field(2000, ge=10, le=100000, description="iteration limit of each solver")
+
+
 @dataclass(frozen=True)
 class ModelSpec:
     """One contact model."""
@@ -138,6 +146,17 @@ TANGENTIAL_MODELS: dict[str, ModelSpec] = {m.name: m for m in (
 
 NormalName = Literal[tuple(NORMAL_MODELS)]  # type: ignore[valid-type]
 TangentialName = Literal[tuple(TANGENTIAL_MODELS)]  # type: ignore[valid-type]
+
+#: Models too slow for the right-hand side (milliseconds per contact): ``railsim contact solve``
+#: only, for the normal and the tangential problem together; not in scenarios.
+OFFLINE_MODELS: dict[str, tuple[type[StrictModel], str, str]] = {
+    "exact": (ExactOptions, "Kalker's exact theory of steady rolling on a discretised potential contact area "
+              "(influence numbers of the half-space, FFT)", "Kalker (1990) Three-dimensional elastic bodies in "
+              "rolling contact; Polonsky & Keer, Wear 231 (1999)"),
+}
+#: names a contact case accepts (the per-RHS models and the offline ones)
+CaseNormalName = Literal[tuple(NORMAL_MODELS) + tuple(OFFLINE_MODELS)]  # type: ignore[valid-type]
+CaseTangentialName = Literal[tuple(TANGENTIAL_MODELS) + tuple(OFFLINE_MODELS)]  # type: ignore[valid-type]
 
 
 def options_fields(kind: str) -> dict:
