@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 
 from railsim.contact import layout as L
+from railsim.contact.creep_table import table_creep
 from railsim.contact.engine import evaluate_wheelset, work_size
 from railsim.contact.fastsim import fastsim
 from railsim.contact.geometry import WheelsetGeometry
@@ -41,12 +42,12 @@ def _loop_search(n, pose, wtab, rtab, gp, out, reg, nsamp, work):
 
 
 @njit(cache=False)  # benchmark loops: compiled fresh, never stale
-def _loop_engine(n, pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg, strips, work):
+def _loop_engine(n, pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, ct, out, reg, strips, work):
     s = 0
     y0 = pose[0]
     for i in range(n):
         pose[0] = y0 + 1e-8 * (i % 100)
-        s += evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg, strips, work)
+        s += evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, ct, out, reg, strips, work)
     pose[0] = y0
     return s
 
@@ -88,6 +89,15 @@ def _loop_polach(n, a, b, G, c11, c22, c23, mu, N, xi, eta, phi, V, c33):
     return s
 
 
+@njit(cache=False)
+def _loop_table(n, tab, a, b, G, c11, c22, c23, mu, N, xi, eta, phi, shape):
+    s = 0.0
+    for i in range(n):
+        fx, fy, mz = table_creep(tab, a, b, G, c11, c22, c23, mu, N, xi + 1e-9 * (i % 100), eta, phi, shape)
+        s += fx
+    return s
+
+
 def _median_us(fn, *args):
     fn(10, *args)  # JIT warm-up
     t = []
@@ -113,7 +123,7 @@ def main():
     geo = WheelsetGeometry("S1002", "60E1")
     mat = Material()
     tabs = ModelTables.shared()
-    kc, ht, st = tabs.args()
+    kc, ht, st, ct = tabs.args()
     V = 16.67
     z, roll, out = geo.rest(0.003)
     pose = np.array([0.003, z - 5e-5, roll, 0.002])
@@ -140,7 +150,10 @@ def main():
                      10.0 if n == 20 else None, 1))
     rows.append(("Polach, one contact",
                  _median_us(_loop_polach, a, b, mat.G, c11, c22, c23, 0.3, N, 1e-3, 5e-4, 0.1, V, c33), None, 1))
-    cases = [("hertz", "polach", {}, {}, 20.0), ("hertz", "fastsim", {}, {"nx": 10, "ny": 10}, None),
+    rows.append(("creep table lookup, one contact",
+                 _median_us(_loop_table, ct, a, b, mat.G, c11, c22, c23, 0.3, N, 1e-3, 5e-4, 0.1, 0.2), 1.0, 1))
+    cases = [("hertz", "polach", {}, {}, 20.0), ("hertz", "table", {}, {}, None),
+             ("curved_patch", "table", {"strips": 20}, {}, None), ("hertz", "fastsim", {}, {"nx": 10, "ny": 10}, None),
              ("hertz", "fastsim", {}, {}, None),
              ("kik_piotrowski", "polach", {}, {}, None), ("kik_piotrowski", "fastsim", {}, {"nx": 10}, None),
              ("kpec", "polach", {}, {}, None),
@@ -151,14 +164,14 @@ def main():
     engine_rows = []
     for nm, tm, nopt, topt, target in cases:
         mp = model_params(mat, 0.3, nm, tm, nopt, topt)
-        us = _median_us(_loop_engine, pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg, strips, work)
+        us = _median_us(_loop_engine, pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, ct, out, reg, strips, work)
         label = f"search + {nm}{' ' + str(nopt.get('strips')) + ' strips' if nopt else ''} + {tm}" \
                 f"{' ' + str(topt.get('nx')) + ' cells' if topt else ''}, one wheelset"
         engine_rows.append((label, us, target, 2))
     rows += engine_rows
     mp = model_params(mat, 0.3, "hertz", "polach")
     rows.append(("search + Hertz + polach, one wheelset, called from Python",
-                 _median_us_python(lambda: evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, out, reg,
+                 _median_us_python(lambda: evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kc, ht, st, ct, out, reg,
                                                              strips, work)), None, 2))
     n_act = int(out[:, :, 0].sum())
     print(f"railsim contact benchmarks (median of {BATCHES} batches of {CALLS} calls; "

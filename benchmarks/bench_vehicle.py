@@ -4,11 +4,13 @@ Run:  python benchmarks/bench_vehicle.py
 
 The Manchester wagon on the seed-001 R = 450 m track at 60 km/h (RK44,
 0.5 ms, output 200 Hz to MCAP), with Hertz + FASTSIM 10x10, Hertz + Polach,
-Kik-Piotrowski + FASTSIM, the curved patch (20 strips) + FASTSIM, and the same
+Kik-Piotrowski + FASTSIM, the curved patch (20 strips) + FASTSIM, Hertz and the curved
+patch with the creep table (issue 9), and the same
 vehicle with a zero-cost contact kernel (constant static wheel loads, the
 Python callback still called: the Exudyn floor). Each case runs 3 times;
 the median is printed, with the ratio to the floor of the same run.
-Targets (issue 7): Hertz + FASTSIM <= 2 x floor, curved patch + FASTSIM <= 4 x floor.
+Targets: Hertz + FASTSIM <= 2 x floor, curved patch + FASTSIM <= 4 x floor (issue 7); curved
+patch + creep table <= 4 x floor (issue 9).
 """
 
 from __future__ import annotations
@@ -31,12 +33,17 @@ def main():
         run_scenario(SCEN, Path(d) / "warmf.mcap", SETS + ["distance=2"], floor=True)
         for nm in ("kik_piotrowski", "curved_patch"):
             run_scenario(SCEN, Path(d) / "warm.mcap", SETS + ["distance=2", f"contact.normal_model={nm}"])
+            run_scenario(SCEN, Path(d) / "warm.mcap", SETS + ["distance=2", f"contact.normal_model={nm}",
+                                                             "contact.tangential_model=table"])
         for name, floor, extra in (("Hertz + FASTSIM 10x10", False, []),
                                    ("Hertz + Polach", False, ["contact.tangential_model=polach"]),
                                    ("Exudyn floor (zero-cost contact)", True, []),
                                    ("Hertz + FASTSIM, output 50 Hz", False, ["output.rate_hz=50"]),
                                    ("Kik-Piotrowski + FASTSIM 10", False, ["contact.normal_model=kik_piotrowski"]),
-                                   ("curved patch 20 + FASTSIM 10", False, ["contact.normal_model=curved_patch"])):
+                                   ("curved patch 20 + FASTSIM 10", False, ["contact.normal_model=curved_patch"]),
+                                   ("Hertz + creep table", False, ["contact.tangential_model=table"]),
+                                   ("curved patch 20 + creep table", False, ["contact.normal_model=curved_patch",
+                                                                              "contact.tangential_model=table"])):
             w = []
             for k in range(3):
                 s = run_scenario(SCEN, Path(d) / f"{k}.mcap", SETS + extra, floor=floor)

@@ -20,6 +20,8 @@ contact_app = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Whe
 app.add_typer(contact_app, name="contact")
 plot_app = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Figures (PNG) of run files: contact patches, run comparisons.")
 app.add_typer(plot_app, name="plot")
+table_app = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Creep tables from Kalker's exact theory: build and check.")
+app.add_typer(table_app, name="table")
 console = Console()
 err_console = Console(stderr=True)
 
@@ -414,6 +416,63 @@ def version():
     import railsim
 
     console.print(railsim.__version__)
+
+
+@table_app.command("build")
+@_friendly
+def table_build(
+    out: Path = typer.Option(Path("creep_table.npz"), "--out", "-o", help="Table file to write (.npz)."),
+    workers: int = typer.Option(1, "--workers", "-j", min=1, max=256, help="Processes."),
+    grid: str = typer.Option("default", help="Table grid: default (the shipped table's) or small (a few hundred nodes, for tests)."),
+    nx: Optional[int] = typer.Option(None, min=8, max=200, help="Elements of the exact solver per direction (default: the grid's)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing table file."),
+):
+    """Build a creep table over seed 000's inputs with the exact solver (:mod:`railsim.analysis.creep_table`)."""
+    from rich.progress import BarColumn, Progress, TimeElapsedColumn, TimeRemainingColumn
+
+    from railsim.analysis.creep_table import TableGrid, build_table, save_table
+
+    if grid not in ("default", "small"):
+        raise RailsimInputError(f"unknown grid '{grid}' (expected default or small)", field="--grid")
+    if out.exists() and not force:
+        raise RailsimInputError(f"{out} exists: choose another --out or give --force", field="--out")
+    g = TableGrid() if grid == "default" else TableGrid.small()
+    if nx is not None:
+        g.nx = g.ny = nx
+    with Progress("[progress.description]{task.description}", BarColumn(), "{task.completed}/{task.total}",
+                  TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, transient=False) as prog:
+        task = prog.add_task("(ratio, shape) pairs", total=len(g.log_ratio) * len(g.shape))
+        tab, meta = build_table(g, workers=workers, progress=lambda done, total: prog.update(task, completed=done))
+    save_table(out, tab, meta)
+    console.print(f"wrote {out}: {meta['nodes']} nodes in {meta['build_seconds']:.0f} s on {workers} process(es)"
+                  + (f"; {meta['unconverged_tasks']} task(s) with an unconverged node" if meta["unconverged_tasks"] else ""),
+                  highlight=False)
+
+
+@table_app.command("check")
+@_friendly
+def table_check(
+    table: Optional[Path] = typer.Argument(None, help="Table file (default: the shipped table)."),
+    points: int = typer.Option(200, min=1, max=100000, help="Random points off the grid."),
+    seed: int = typer.Option(0, help="Seed of the random points."),
+    nx: int = typer.Option(32, min=8, max=200, help="Elements of the exact solver per direction."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+):
+    """Interpolation error of a creep table against the exact solver at random points (in % of mu N)."""
+    from railsim.analysis.creep_table import check_table, default_table_path, load_table
+
+    path = table or default_table_path()
+    tab, meta = load_table(path)
+    res = check_table(tab, points=points, seed=seed, nx=nx, ny=nx)
+    if as_json:
+        sys.stdout.write(json.dumps({k: v for k, v in res.items() if k != "rows"} | {"table": str(path)}, indent=2) + "\n")
+        return
+    f, m = res["force_pct"], res["moment_pct"]
+    console.print(f"{path}: {res['points']} random points (seed {seed}), exact solver {nx} x {nx}", highlight=False)
+    console.print(f"  creep force |F_table - F_exact| / (mu N):        median {f['median']:.2f} %, "
+                  f"95th percentile {f['p95']:.2f} %, worst {f['max']:.2f} %", highlight=False)
+    console.print(f"  spin moment |Mz_table - Mz_exact| / (mu N sqrt(ab)): median {m['median']:.2f} %, "
+                  f"95th percentile {m['p95']:.2f} %, worst {m['max']:.2f} %", highlight=False)
 
 
 def main():  # pragma: no cover

@@ -166,6 +166,16 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
     from railsim.vehicle.model import VehicleModel
 
     sc, veh, trk, data, vpath, tpath = load_scenario_with_overrides(path, sets)
+    if sc.contact.tangential_model == "table" and sc.contact.table.file is not None:
+        # a creep-table file is relative to the scenario that names it
+        f = Path(sc.contact.table.file)
+        if not f.is_absolute():
+            f = Path(path).resolve().parent / f
+        if not f.is_file():
+            raise RailsimInputError(f"creep table {f} not found (build one with 'railsim table build')",
+                                    file=str(path), field="contact.table.file")
+        sc = sc.model_copy(update={"contact": sc.contact.model_copy(
+            update={"table": sc.contact.table.model_copy(update={"file": str(f)})})})
     V = sc.speed.si
     s0 = sc.start_station if sc.start_station is not None else default_start_station(veh)
     from railsim.track.alignment import Alignment

@@ -310,7 +310,14 @@ def solve_case(case: ContactCase, file: str | None = None) -> dict:
                       model_options(case, case.normal_model), model_options(case, case.tangential_model))
     spec = NORMAL_MODELS[case.normal_model]
     nsamp = int(mp[L.M_NSAMP]) if spec.region else 41
-    tables = ModelTables.shared()
+    topt = model_options(case, case.tangential_model)
+    if case.tangential_model == "table" and topt.file is not None and file is not None \
+            and not Path(topt.file).is_absolute():  # relative to the case file
+        topt = topt.model_copy(update={"file": str(Path(file).resolve().parent / topt.file)})
+    try:
+        tables = ModelTables.for_options(case.tangential_model, topt)
+    except (FileNotFoundError, ValueError) as exc:
+        raise RailsimInputError(str(exc), file=file, field="table.file") from None
     g = case.geometry
     extra = {}
     k = 0

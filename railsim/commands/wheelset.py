@@ -62,7 +62,7 @@ class _Evaluator:
         self.mp = model_params(mat, case.friction, case.normal_model, case.tangential_model,
                                model_options(case, case.normal_model), model_options(case, case.tangential_model))
         self.nsamp = int(self.mp[L.M_NSAMP]) if NORMAL_MODELS[case.normal_model].region else 0
-        self.tables = ModelTables.shared()
+        self.tables = ModelTables.for_options(case.tangential_model, model_options(case, case.tangential_model))
         self.work = np.zeros(work_size(geo.wtab.shape[1]))
         self.pmin = float(geo.params[P_PROMINENCE])
         self.V = case.speed

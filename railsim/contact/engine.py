@@ -35,6 +35,7 @@ from __future__ import annotations
 from numba import njit
 
 from railsim.contact import layout as L
+from railsim.contact.creep_table import table_creep
 from railsim.contact.creepage import creep_speed
 from railsim.contact.curved_patch import curved_patch_wheel, damping_factor
 from railsim.contact.fastsim import fastsim, fastsim_flexibilities, fastsim_strips
@@ -54,7 +55,7 @@ def work_size(n_wheel_rows: int) -> int:
 
 
 @njit(cache=True)
-def evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kcoef, htab, stab, out, reg, strips, work):
+def evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kcoef, htab, stab, ctab, out, reg, strips, work):
     """Contacts and contact forces of one wheelset.
 
     Parameters
@@ -88,13 +89,13 @@ def evaluate_wheelset(pose, vel, V, wtab, rtab, gp, mp, kcoef, htab, stab, out, 
     """
     nsamp = int(mp[L.M_NSAMP]) if mp[L.M_REGIONS] > 0.5 else 0
     status = search_wheelset(pose, wtab, rtab, gp, out, reg, nsamp, work)
-    contact_forces(pose[1], vel, V, gp[P_PROMINENCE], mp, kcoef, htab, stab, out, reg, strips, work, False,
+    contact_forces(pose[1], vel, V, gp[P_PROMINENCE], mp, kcoef, htab, stab, ctab, out, reg, strips, work, False,
                    True)
     return status
 
 
 @njit(cache=True)
-def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, work, given_creepage, damped):
+def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, ctab, out, reg, strips, work, given_creepage, damped):
     """Normal and tangential models on the contacts found by the search.
 
     ``cz`` is the wheelset centre's height (track frame) [m]; the lateral
@@ -213,6 +214,15 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, w
                 elif tcode == L.T_FASTSIM:
                     fx, fy, mz = fastsim(a, b, G, c11, c22, c23, mu, N, xm, em, phi,
                                          int(mp[t0]), int(mp[t0 + 1]), mp[t0 + 2] > 0.5)
+                elif tcode == L.T_TABLE:
+                    bt = b
+                    shp = 0.0
+                    if ns > 0:
+                        bt, shp = _strip_shape(k, c, o, strips, ns, sg)
+                        if bt <= 0.0:
+                            bt = b
+                        c11, c22, c23, c33 = kalker_coeffs(a, bt, nu, kcoef)
+                    fx, fy, mz = table_creep(ctab, a, bt, G, c11, c22, c23, mu, N, xm, em, phi, shp)
                 else:
                     fx, fy, mz = polach(a, b, G, c11, c22, c23, mu, N, xm, em, phi, V,
                                         mp[t0], mp[t0 + 1], mp[t0 + 2], mp[t0 + 3], c33)
@@ -227,6 +237,31 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, out, reg, strips, w
             o[L.FX] = fx
             o[L.FY] = fy
             o[L.MZ] = mz
+
+
+@njit(cache=True)
+def _strip_shape(k, c, o, strips, ns, sg):
+    """Mean lateral semi-axis b = (b_plus + b_minus) / 2 [m] and shape number
+    (b_plus - b_minus) / (b_plus + b_minus) of a strip patch about its contact point (the
+    double-elliptic region of :mod:`railsim.contact.creep_table`), in the creep models' frame
+    (t2 times ``sg``)."""
+    S = strips[k, L.STRIP0[c]:L.STRIP0[c] + ns]
+    t2y, t2z = o[L.T2Y], o[L.T2Z]
+    py, pz = o[L.Y], o[L.Z]
+    bp = 0.0
+    bm = 0.0
+    for j in range(ns):
+        if S[j, L.SP_XL] <= 0.0 or S[j, L.SP_W] <= 0.0:
+            continue
+        yj = sg * ((S[j, L.SP_PY] - py) * t2y + (S[j, L.SP_PZ] - pz) * t2z)
+        hw = 0.5 * S[j, L.SP_W]
+        if yj + hw > bp:
+            bp = yj + hw
+        if hw - yj > bm:
+            bm = hw - yj
+    if bp + bm <= 0.0:
+        return 0.0, 0.0
+    return 0.5 * (bp + bm), (bp - bm) / (bp + bm)
 
 
 @njit(cache=True)

@@ -139,6 +139,7 @@ N_CURVED_PATCH = 4  #: curved contact patch of seed 000 (strips along the mid-su
 T_KALKER_LINEAR = 0
 T_FASTSIM = 1
 T_POLACH = 2
+T_TABLE = 3  #: creep table from Kalker's exact theory (railsim.contact.creep_table)
 
 #: normal models that need the interpenetration region from the search
 REGION_NORMAL_MODELS = (N_KIK_PIOTROWSKI, N_KPEC, N_CURVED_PATCH)

@@ -74,6 +74,10 @@ class PolachOptions(StrictModel):
     B: float = Field(0.0, ge=0.0, description="coefficient of exponential friction decrease [s/m]")
 
 
+class TableOptions(StrictModel):
+    file: str | None = Field(None, description="creep table file (.npz written by 'railsim table build'); default: the table shipped with railsim")
+
+
 class ExactOptions(StrictModel):
     nx: int = Field(48, ge=8, le=400, description="elements of the potential contact area along the rolling direction")
     ny: int = Field(48, ge=8, le=400, description="elements across it")
@@ -142,6 +146,10 @@ TANGENTIAL_MODELS: dict[str, ModelSpec] = {m.name: m for m in (
     ModelSpec("polach", "tangential", L.T_POLACH, PolachOptions, ("kA", "kS", "A", "B"),
               "railsim.contact.polach:polach", "Polach's method with friction falling with slip velocity",
               "Polach, VSD 33 Suppl. (1999); Wear 258 (2005)"),
+    ModelSpec("table", "tangential", L.T_TABLE, TableOptions, (), "railsim.contact.creep_table:table_creep",
+              "creep table from Kalker's exact theory over a double-elliptic region (Hertz: ellipse; strip "
+              "patches: their lateral extent about the contact point as the shape number)",
+              "seed 000; Piotrowski, Liu & Bruni, VSD 55 (2017) 875-901 (the table idea)"),
 )}
 
 NormalName = Literal[tuple(NORMAL_MODELS)]  # type: ignore[valid-type]
@@ -209,6 +217,10 @@ def model_params(material, mu: float = 0.3, normal: str = "hertz", tangential: s
     return p
 
 
+#: stands for the creep table in the kernels' arguments when no table is installed (never read)
+_EMPTY_CREEP_TABLE = np.array([5.0, 2, 2, 2, 2, 2, 0.28] + [0.0, 1.0] * 5 + [0.0] * 96)
+
+
 class ModelTables:
     """The tables the kernels read: Kalker's coefficients, Hertz's unit solution, strip integrals.
 
@@ -216,8 +228,9 @@ class ModelTables:
     """
 
     _shared: "ModelTables | None" = None
+    _creep: dict = {}
 
-    def __init__(self):
+    def __init__(self, creep_table=None):
         from railsim.contact.hertz import unit_table
         from railsim.contact.kalker import load_kalker_table
         from railsim.contact.strip_integrals import influence_table
@@ -225,6 +238,37 @@ class ModelTables:
         self.kcoef = load_kalker_table(require_c33=True).coef
         self.htab = unit_table()
         self.stab = influence_table()
+        self.creep_table_path = creep_table
+        if creep_table is None:
+            # the shipped table when it is there; otherwise an empty one the kernels never read
+            # (a 'table' model asks for it through for_options, which refuses the empty one)
+            try:
+                self.ctab = self.load_creep_table(None)
+            except FileNotFoundError:
+                self.ctab = _EMPTY_CREEP_TABLE
+        else:
+            self.ctab = self.load_creep_table(creep_table)
+
+    @classmethod
+    def load_creep_table(cls, path=None):
+        """The packed creep table of ``path`` (default: the shipped one), read once per file.
+
+        Raises
+        ------
+        FileNotFoundError, ValueError
+            If the file is missing or is not a creep table.
+        """
+        from pathlib import Path
+
+        from railsim.analysis.creep_table import default_table_path, load_table
+
+        p = Path(path) if path is not None else default_table_path()
+        key = str(p.resolve())
+        if key not in cls._creep:
+            if not p.is_file():
+                raise FileNotFoundError(f"creep table {p} not found (build one with 'railsim table build')")
+            cls._creep[key] = load_table(p)[0]
+        return cls._creep[key]
 
     @classmethod
     def shared(cls) -> "ModelTables":
@@ -232,6 +276,19 @@ class ModelTables:
             cls._shared = cls()
         return cls._shared
 
+    @classmethod
+    def for_options(cls, tangential: str, options) -> "ModelTables":
+        """The shared tables, or tables with the creep table of a ``table`` model's ``file``."""
+        if tangential != "table":
+            return cls.shared()
+        f = getattr(options, "file", None)
+        if f is None:
+            t = cls.shared()
+            if t.ctab is _EMPTY_CREEP_TABLE:
+                cls.load_creep_table(None)  # raises FileNotFoundError naming the file
+            return t
+        return cls(creep_table=f)
+
     def args(self):
-        """``(kcoef, htab, stab)`` in the order the kernels take them."""
-        return self.kcoef, self.htab, self.stab
+        """``(kcoef, htab, stab, ctab)`` in the order the kernels take them."""
+        return self.kcoef, self.htab, self.stab, self.ctab

@@ -129,7 +129,7 @@ def _table_force(tab, n, d):
 
 
 @njit(cache=True)
-def vehicle_forces(q, q_t, nodes, rot, vint, velem, etab, track, vbuf, wtab, rtab, gp, mp, kcoef, htab, stab,
+def vehicle_forces(q, q_t, nodes, rot, vint, velem, etab, track, vbuf, wtab, rtab, gp, mp, kcoef, htab, stab, ctab,
                    contacts, regions, strips, ws_state, work, f):
     """Generalized forces of contacts, nonlinear elements and the speed holder (see module doc).
 
@@ -137,7 +137,7 @@ def vehicle_forces(q, q_t, nodes, rot, vint, velem, etab, track, vbuf, wtab, rta
     ``rot`` (node reference coordinates and states), ``vint``/``velem``/``etab`` (wheelset
     nodes, elements, drive), ``track`` and ``vbuf`` (alignment table, constants and scratch),
     the wheelset geometry ``wtab, rtab, gp`` (per wheelset), the models ``mp`` and tables
-    ``kcoef, htab, stab`` (:mod:`railsim.contact.engine`), and the result buffers
+    ``kcoef, htab, stab, ctab`` (:mod:`railsim.contact.engine`), and the result buffers
     ``contacts, regions, strips, ws_state``; ``f`` receives the generalized forces.
 
     Returns the OR of all wheelsets' search status bits.
@@ -180,7 +180,7 @@ def vehicle_forces(q, q_t, nodes, rot, vint, velem, etab, track, vbuf, wtab, rta
             wvel[k] = tR[0, k] * vel[i, 0] + tR[1, k] * vel[i, 1] + tR[2, k] * vel[i, 2]
             wvel[3 + k] = tR[0, k] * omg[i, 0] + tR[1, k] * omg[i, 1] + tR[2, k] * omg[i, 2]
         V = wvel[0] if wvel[0] > 0.1 * ws_V else ws_V
-        st = evaluate_wheelset(pose, wvel, V, wtab[w], rtab[w], gp[w], mp, kcoef, htab, stab, contacts[w],
+        st = evaluate_wheelset(pose, wvel, V, wtab[w], rtab[w], gp[w], mp, kcoef, htab, stab, ctab, contacts[w],
                                regions[w], strips[w], work)
         status |= st
         Fx = 0.0

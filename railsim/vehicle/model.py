@@ -105,7 +105,7 @@ class VehicleModel:
         self.mparams = model_params(mat, contact.friction, contact.normal_model, contact.tangential_model,
                                     model_options(contact, contact.normal_model),
                                     model_options(contact, contact.tangential_model))
-        self.tables = ModelTables.shared()
+        self.tables = ModelTables.for_options(contact.tangential_model, model_options(contact, contact.tangential_model))
         self.kcoef = self.tables.kcoef
         # -- wheelset geometry (one per distinct wheel definition) --------------------
         geos = {}
@@ -380,7 +380,7 @@ class VehicleModel:
         """The containers :func:`railsim.vehicle.coupling.vehicle_forces` takes after ``q, q_t``."""
         t = self.tables
         return (self.nodes, self.rot, self.vint, self.velem, self.etab, self.align.table, self.vbuf, self.wtab,
-                self.rtab, self.gparams, self.mparams, t.kcoef, t.htab, t.stab, self.contacts, self.regions,
+                self.rtab, self.gparams, self.mparams, t.kcoef, t.htab, t.stab, t.ctab, self.contacts, self.regions,
                 self.strips, self.ws_state, self.work, self.f)
 
     def evaluate(self, q, q_t):
