@@ -126,18 +126,48 @@ def _profile_patches(case, mat, file):
         order = np.argsort(s)
         s, gn, kx = s[order], gn[order], kx[order]
         depth = max(-gn.min(), 1e-9)
-        ly = 0.5 * (s[-1] - s[0])
-        yc = 0.5 * (s[-1] + s[0])
         lx = math.sqrt(2.0 * depth / max(kx.max(), 1e-3))
-        x = -lx + (np.arange(o.nx) + 0.5) * 2 * lx / o.nx
-        y = yc - ly + (np.arange(o.ny) + 0.5) * 2 * ly / o.ny
-        gy = np.interp(y, s, gn)
-        ky = np.interp(y, s, kx)
-        h = gy[:, None] + 0.5 * ky[:, None] * x[None, :] ** 2
-        patches.append({"x": x, "y": y, "h": h, "cos_gamma": cg, "row": r.copy(), "slot": c})
+        p = {"s": s, "gn": gn, "kx": kx, "cos_gamma": cg, "row": r.copy(), "slot": c}
+        _grid(p, (-lx, lx), (s[0], s[-1]), o.nx, o.ny)
+        patches.append(p)
     if not patches:
         raise RailsimInputError("the wheel does not touch the rail at this position", file=file, field="geometry")
     return patches, {"wheelset_roll": float(roll), "wheelset_z_rest": float(z0), "trial_approach": d_t}
+
+
+def _grid(p, xlim, ylim, nx, ny):
+    """(Re)build a profile patch's grid over xlim x ylim and its gap from the region samples."""
+    x = xlim[0] + (np.arange(nx) + 0.5) * (xlim[1] - xlim[0]) / nx
+    y = ylim[0] + (np.arange(ny) + 0.5) * (ylim[1] - ylim[0]) / ny
+    # beyond the region (no overlap at the trial) the gap keeps growing with the end slopes
+    gy = np.interp(y, p["s"], p["gn"], left=np.inf, right=np.inf)
+    gy = np.where(np.isfinite(gy), gy, 1e-3)
+    ky = np.interp(y, p["s"], p["kx"])
+    p["x"], p["y"] = x, y
+    p["h"] = gy[:, None] + 0.5 * ky[:, None] * x[None, :] ** 2
+
+
+def _refit(patches, normals, margin, nx, ny):
+    """Second pass: each profile patch's grid fitted to margin times its contact area.
+
+    The trial's overlap bounds the potential contact area of every patch; a patch that carries
+    a small part of the load (the second contact of a dual contact) then covers a few elements
+    only. Returns True if a grid changed.
+    """
+    changed = False
+    for p, (pn, _, _) in zip(patches, normals):
+        on = pn > 0
+        if not on.any():
+            continue
+        x, y = p["x"], p["y"]
+        dx, dy = x[1] - x[0], y[1] - y[0]
+        xs = np.abs(x[on.any(axis=0)]).max() + dx
+        yon = y[on.any(axis=1)]
+        yc, hy = 0.5 * (yon.max() + yon.min()), 0.5 * (yon.max() - yon.min()) + dy
+        if 2 * xs * margin < 0.7 * (x[-1] - x[0] + dx) or 2 * hy * margin < 0.7 * (y[-1] - y[0] + dy):
+            _grid(p, (-margin * xs, margin * xs), (yc - margin * hy, yc + margin * hy), nx, ny)
+            changed = True
+    return changed
 
 
 def solve_exact_case(case, file: str | None = None) -> dict:
@@ -188,6 +218,18 @@ def solve_exact_case(case, file: str | None = None) -> dict:
         normals = normal(dz)
     else:
         normals = _secant_dz(normal, total, case.normal_force, file)
+    if case.geometry.type == "profiles" and _refit(patches, normals, o.margin, o.nx, o.ny):
+        for p in patches:
+            p["inf"] = influence_coefficients(o.nx, o.ny, p["x"][1] - p["x"][0], p["y"][1] - p["y"][0],
+                                              mat.G, mat.nu)
+        if case.approach is not None:
+            normals = normal(dz)
+        else:
+            normals = _secant_dz(normal, total, case.normal_force, file)
+    if case.geometry.type == "profiles" and max(n[1] for n in normals) > 0.0:
+        # lowered beyond the trial: the region of the search no longer bounds the contact
+        raise RailsimInputError("the contact needs a deeper approach than the exact solver's trial: "
+                                "raise exact.margin", file=file, field="exact.margin")
     results = []
     for p, (pn, dlt, inorm) in zip(patches, normals):
         if not inorm.get("converged", True):
@@ -202,12 +244,16 @@ def solve_exact_case(case, file: str | None = None) -> dict:
                                     "sweeps", file=file, field="exact.max_iter")
         results.append(_result(p, pn, dlt, px, py, sx, sy, state, case.speed, {"normal": inorm, "tangential": itan}))
     contacts = []
-    for p, r in zip(patches, results):
+    for p, r, (_, dlt, _) in zip(patches, results, normals):
         d = _summary(r)
+        # this patch's approach: the overlap of its deepest point along its normal
+        d["approach"] = float(max(dlt - p["h"].min(), 0.0))
         if p["row"] is not None:
             row = p["row"]
+            cg = p["cos_gamma"]
             d.update({"slot": p["slot"], "contact_angle": float(row[L.GAMMA]), "y_wheel": float(row[L.Y_W]),
-                      "y_rail": float(row[L.Y_R]), "rolling_radius": float(row[L.R_ROLL]), "x": float(row[L.X])})
+                      "y_rail": float(row[L.Y_R]), "rolling_radius": float(row[L.R_ROLL]), "x": float(row[L.X]),
+                      "vertical_approach": d["approach"] / cg, "vertical_force": d["normal_force"] * cg})
         contacts.append(d)
     main = max(range(len(contacts)), key=lambda i: contacts[i]["normal_force"])
     m = contacts[main]
@@ -221,6 +267,13 @@ def solve_exact_case(case, file: str | None = None) -> dict:
            "grid": [o.nx, o.ny], "adhesion_area": m["adhesion_area"], "slip_area": m["slip_area"],
            "tau_max": m["tau_max"], "tau_max_x": m["tau_max_x"], "tau_max_y": m["tau_max_y"],
            "power": m["power"], "power_density_max": m["power_density_max"]}
+    if case.geometry.type == "profiles" and len(contacts) >= 2:
+        # seed 002 eq. 10: F1/F2 = (delta1/delta2)^1.5 with the vertical penetrations (equal
+        # stiffness of the contacts assumed), against the split the exact solution gives
+        c1, c2 = sorted(contacts, key=lambda c: -c["vertical_force"])[:2]
+        res["load_split"] = c1["vertical_force"] / c2["vertical_force"] if c2["vertical_force"] > 0 else math.inf
+        res["load_split_rule"] = ((c1["vertical_approach"] / c2["vertical_approach"]) ** 1.5
+                                  if c2["vertical_approach"] > 0 else math.inf)
     if case.geometry.type == "profiles":
         res.update({k: m[k] for k in ("contact_angle", "rolling_radius", "y_wheel", "y_rail")})
         res["x_lead"] = m["x"]
@@ -326,8 +379,11 @@ def write_plots(res: dict, out_dir: Path, stem: str) -> list[Path]:
         sl = (slice(None, None, step), slice(None, None, step))
         tq = np.hypot(r.px, r.py)
         ax.contourf(X, Y, np.where(inside, tq * 1e-6, np.nan), levels=20, cmap="magma_r", alpha=0.6)
-        ax.quiver(X[sl], Y[sl], np.where(inside, r.px, 0)[sl], np.where(inside, r.py, 0)[sl],
-                  angles="xy", pivot="middle", width=0.003)
+        # the largest traction drawn as long as 1/15 of the patch's larger extent
+        ext = max(np.ptp(X[inside]) if inside.any() else 1.0, np.ptp(Y[inside]) if inside.any() else 1.0)
+        m = np.where(inside[sl])
+        ax.quiver(X[sl][m], Y[sl][m], r.px[sl][m], r.py[sl][m], angles="xy", scale_units="xy",
+                  scale=max(r.tau_max, 1e-30) / (ext / 15.0), pivot="middle", width=0.003)
         ax.plot([r.tau_max_xy[0] * 1e3], [r.tau_max_xy[1] * 1e3], "c*", ms=12,
                 label=f"max |p_t| = {r.tau_max / 1e6:.0f} MPa")
         ax.legend(loc="lower left", fontsize=8)

@@ -3,6 +3,7 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from typer.testing import CliRunner
@@ -101,3 +102,21 @@ def test_exact_needs_both_models_and_a_large_enough_grid(tmp_path):
         "tangential_model: exact", "tangential_model: fastsim"))
     res = runner.invoke(app, ["contact", "solve", str(f), "--plots", str(tmp_path)])
     assert res.exit_code == 2 and "--plots draws the exact solver's fields" in res.output
+
+
+def test_seed002_dual_contact_load_split(tmp_path):
+    """Seed 002's dual contact (flange root and tread at once): the exact solver's split of the
+    vertical forces against Hertz on the same two contacts (a second method: each contact's own
+    compliance), and seed 002's equal-stiffness rule (delta1/delta2)^1.5 from the reported
+    vertical penetrations."""
+    case = ROOT / "cases" / "seed002_dual_contact.yaml"
+    r = _solve(tmp_path, case.read_text().replace("{nx: 40, ny: 40, margin: 1.5}", "{nx: 32, ny: 32, margin: 1.5}"))
+    assert r["n_contacts"] == 2
+    assert_allclose(sum(c["normal_force"] for c in r["contacts"]), 1.0e4, rtol=1e-6)
+    c1, c2 = sorted(r["contacts"], key=lambda c: -c["vertical_force"])
+    assert_allclose(r["load_split_rule"], (c1["vertical_approach"] / c2["vertical_approach"]) ** 1.5, rtol=1e-12)
+    h = _solve(tmp_path, case.read_text().replace("normal_model: exact", "normal_model: hertz").replace(
+        "tangential_model: exact", "tangential_model: fastsim"), "h.yaml")
+    hv = sorted((c["normal_force"] * np.cos(c["contact_angle"]) for c in h["contacts"]), reverse=True)
+    assert_allclose(r["load_split"], hv[0] / hv[1], rtol=0.03)
+    assert r["load_split_rule"] > 1.5 * r["load_split"]  # the rule's equal stiffness does not hold here
