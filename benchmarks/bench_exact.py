@@ -3,7 +3,8 @@
 Run:  python benchmarks/bench_exact.py
 
 Manchester-benchmark-like Hertz patch: a = 6 mm, b = 5 mm, N = 10 kN, G = 82 GPa,
-nu = 0.28, mu = 0.3, xi = -1e-3, eta = 1e-3, phi = 0.5 1/m. One case = normal
+nu = 0.28, mu = 0.3, xi = -1e-3, eta = 1e-3, phi = 0.5 1/m (mostly sliding), and the same patch
+in partial slip (xi = -2e-4, eta = 1e-4, phi = 0.1 1/m), where the grid matters more. One case = normal
 problem (load controlled) + tangential problem, influence numbers precomputed per
 grid (timed separately). Median of repeated calls after JIT warm-up; the machine
 is noisy, compare numbers from the same run only.
@@ -23,7 +24,7 @@ GRIDS = (20, 30, 40, 60)
 FINEST = 100
 
 
-def _case(n):
+def _case(n, XI=XI, ETA=ETA, PHI=PHI):
     x, y, h = ex.ellipse_grid(A, B, N, G, NU, n, margin=0.05)
     t0 = time.perf_counter()
     ex._CACHE.clear()
@@ -39,15 +40,15 @@ def _case(n):
     return r, float(np.median(times)), t_inf
 
 
-def main():
-    ref, t_ref, _ = _case(FINEST)
-    print(f"reference grid {FINEST}x{FINEST}: Fx = {ref.Fx:.2f} N, Fy = {ref.Fy:.2f} N, "
-          f"Mz = {ref.Mz:.4f} N m ({t_ref * 1e3:.0f} ms)")
+def _table(title, XI, ETA, PHI):
+    ref, t_ref, _ = _case(FINEST, XI, ETA, PHI)
+    print(f"{title}: xi = {XI:g}, eta = {ETA:g}, phi = {PHI:g} 1/m; reference grid {FINEST}x{FINEST}: "
+          f"Fx = {ref.Fx:.2f} N, Fy = {ref.Fy:.2f} N, Mz = {ref.Mz:.4f} N m ({t_ref * 1e3:.0f} ms)")
     print(f"{'grid':>7} {'ms/case':>8} {'ms infl':>8} {'Fx [N]':>9} {'Fy [N]':>9} "
           f"{'dFx %':>7} {'dFy %':>7} {'Newton':>6} {'GMRES':>6} {'CG':>4}")
     conv = None
     for n in GRIDS:
-        r, t, ti = _case(n)
+        r, t, ti = _case(n, XI, ETA, PHI)
         ex_ = 100 * (r.Fx / ref.Fx - 1)
         ey_ = 100 * (r.Fy / ref.Fy - 1)
         it = r.info["tangential"]
@@ -61,6 +62,12 @@ def main():
               f"{conv[1] * 1e3:.1f} ms per case")
     else:
         print("no grid of", GRIDS, "within 1 %")
+    print()
+
+
+def main():
+    _table("mostly sliding", XI, ETA, PHI)
+    _table("partial slip", -2e-4, 1e-4, 0.1)
 
 
 if __name__ == "__main__":

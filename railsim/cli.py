@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Optional
 
@@ -439,10 +440,20 @@ def table_build(
     g = TableGrid() if grid == "default" else TableGrid.small()
     if nx is not None:
         g.nx = g.ny = nx
-    with Progress("[progress.description]{task.description}", BarColumn(), "{task.completed}/{task.total}",
-                  TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, transient=False) as prog:
-        task = prog.add_task("(ratio, shape) pairs", total=len(g.log_ratio) * len(g.shape))
-        tab, meta = build_table(g, workers=workers, progress=lambda done, total: prog.update(task, completed=done))
+    if err_console.is_terminal:
+        with Progress("[progress.description]{task.description}", BarColumn(), "{task.completed}/{task.total}",
+                      TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, transient=False) as prog:
+            task = prog.add_task("(ratio, shape) pairs", total=len(g.log_ratio) * len(g.shape))
+            tab, meta = build_table(g, workers=workers, progress=lambda done, total: prog.update(task, completed=done))
+    else:  # a log file: one line per task
+        t0 = time.perf_counter()
+
+        def line(done, total):
+            el = time.perf_counter() - t0
+            typer.echo(f"{done}/{total} (ratio, shape) pairs, {el:.0f} s, about {el / done * (total - done):.0f} s left",
+                       err=True)
+
+        tab, meta = build_table(g, workers=workers, progress=line)
     save_table(out, tab, meta)
     console.print(f"wrote {out}: {meta['nodes']} nodes in {meta['build_seconds']:.0f} s on {workers} process(es)"
                   + (f"; {meta['unconverged_tasks']} task(s) with an unconverged node" if meta["unconverged_tasks"] else ""),

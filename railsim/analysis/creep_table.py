@@ -32,7 +32,7 @@ _B = 4e-3
 _G = 8.2e10
 _MU = 0.3
 _N = 1e4
-#: creepage modulus and spin standing for tau = 1 and |omega| = 1 (full sliding)
+#: combined creepage modulus standing for tau = 1 (full sliding)
 _BIG = 1e4
 
 
@@ -45,8 +45,7 @@ class TableGrid:
     psi: list = field(default_factory=lambda: list(np.linspace(0.0, math.pi, 13)))
     tau: list = field(default_factory=lambda: [0.0, 0.04, 0.08, 0.12, 0.17, 0.23, 0.3, 0.4, 0.5, 0.62, 0.75,
                                                0.88, 1.0])
-    omega: list = field(default_factory=lambda: [-1.0, -0.75, -0.5, -0.3, -0.15, -0.05, 0.0, 0.05, 0.15, 0.3,
-                                                 0.5, 0.75, 1.0])
+    chi: list = field(default_factory=lambda: list(np.linspace(-0.5 * math.pi, 0.5 * math.pi, 13)))
     shape: list = field(default_factory=lambda: [-0.6, -0.3, 0.0, 0.3, 0.6])
     nx: int = 32  #: elements of the exact solver along x
     ny: int = 32  #: and across
@@ -54,13 +53,14 @@ class TableGrid:
     tol: float = 1e-6  #: tangential solver tolerance
 
     def axes(self):
-        return [np.asarray(v, dtype=float) for v in (self.log_ratio, self.psi, self.tau, self.omega, self.shape)]
+        return [np.asarray(v, dtype=float) for v in (self.log_ratio, self.psi, self.tau, self.chi, self.shape)]
 
     @classmethod
     def small(cls) -> "TableGrid":
         """A coarse grid for tests (a few hundred nodes)."""
         return cls(log_ratio=[math.log10(0.5), 0.0, math.log10(2.0)], psi=list(np.linspace(0.0, math.pi, 5)),
-                   tau=[0.0, 0.2, 0.5, 1.0], omega=[-1.0, -0.3, 0.0, 0.3, 1.0], shape=[-0.4, 0.0, 0.4], nx=20, ny=20)
+                   tau=[0.0, 0.2, 0.5, 1.0], chi=list(np.linspace(-0.5 * math.pi, 0.5 * math.pi, 5)),
+                   shape=[-0.4, 0.0, 0.4], nx=20, ny=20)
 
 
 class _Patch:
@@ -85,9 +85,10 @@ class _Patch:
         self.inf = influence_coefficients(nx, ny, dx, dy, _G, nu)
         self.c11, self.c22, self.c23, _ = kalker_coeffs(a, _B, nu, load_kalker_table(require_c33=True).coef)
 
-    def creepages(self, psi, tau, omega):
-        e = _BIG if tau >= 1.0 else tau / (1.0 - tau)
-        c = math.copysign(_BIG, omega) if abs(omega) >= 1.0 else omega / (1.0 - abs(omega))
+    def creepages(self, psi, tau, chi):
+        r = _BIG if tau >= 1.0 else tau / (1.0 - tau)
+        e = r * math.cos(chi)
+        c = r * math.sin(chi)
         q = 3.0 * _MU * _N
         s = e * q / (_G * self.a * self.b)
         xi = s * math.cos(psi) / self.c11
@@ -95,11 +96,11 @@ class _Patch:
         phi = c * q / (_G * (self.a * self.b) ** 1.5 * self.c23)
         return xi, eta, phi
 
-    def solve(self, psi, tau, omega, tol, p_init=None):
+    def solve(self, psi, tau, chi, tol, p_init=None):
         """Normalised outputs (f_par, f_perp, m) at one node, and the tractions."""
         from railsim.contact.exact import solve_tangential
 
-        xi, eta, phi = self.creepages(psi, tau, omega)
+        xi, eta, phi = self.creepages(psi, tau, chi)
         px, py, *_, info = solve_tangential(self.inf, self.x, self.y, self.pn, _MU, xi, eta, phi, tol=tol,
                                             maxit=5000, p_init=p_init)
         fx = px.sum() * self.dA
@@ -109,13 +110,13 @@ class _Patch:
 
 
 def _task(args):
-    """One (ratio, shape) pair: values of shape (n_psi, n_tau, n_omega, 3)."""
-    i0, i4, lr, sh, psi, tau, omega, nx, ny, nu, tol = args
+    """One (ratio, shape) pair: values of shape (n_psi, n_tau, n_chi, 3)."""
+    i0, i4, lr, sh, psi, tau, chi, nx, ny, nu, tol = args
     p = _Patch(lr, sh, nx, ny, nu)
-    out = np.zeros((len(psi), len(tau), len(omega), 3))
+    out = np.zeros((len(psi), len(tau), len(chi), 3))
     worst = 0
     for j1, ps in enumerate(psi):
-        for j3, om in enumerate(omega):
+        for j3, om in enumerate(chi):
             start = None
             for j2, ta in enumerate(tau):
                 v, start, info = p.solve(ps, ta, om, tol, start)
@@ -173,7 +174,7 @@ def build_table(grid: TableGrid | None = None, workers: int = 1, progress=None) 
                 if progress:
                     progress(k + 1, len(tasks))
     meta = {"axes": {"log10_ratio": list(map(float, axes[0])), "psi_rad": list(map(float, axes[1])),
-                     "tau": list(map(float, axes[2])), "omega": list(map(float, axes[3])),
+                     "tau": list(map(float, axes[2])), "chi_rad": list(map(float, axes[3])),
                      "shape": list(map(float, axes[4]))},
             "solver": {"model": "railsim.contact.exact (Kalker's exact theory, steady rolling)", "nx": grid.nx,
                        "ny": grid.ny, "tol": grid.tol, "nu": grid.nu, "region": "double-elliptic, prescribed "

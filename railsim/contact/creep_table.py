@@ -24,12 +24,16 @@ ellipse a x b, :func:`railsim.contact.kalker.kalker_coeffs`)
     2. ``psi = atan2(C22 eta, C11 xi)`` in [-pi, pi]: the creepage angle, taken in
        the plane of Kalker's linear forces, so that at small creepage the force
        is opposite to (cos psi, sin psi);
-    3. ``tau = e / (1 + e)`` in [0, 1] with the creepage modulus
+    3. ``tau = r / (1 + r)`` in [0, 1], the combined creepage modulus
+       ``r = sqrt(e^2 + c^2)`` of the creepage modulus
        ``e = G a b sqrt((C11 xi)^2 + (C22 eta)^2) / (3 mu N)`` (Kalker's linear
-       force over 3 mu N);
-    4. ``omega = c / (1 + |c|)`` in [-1, 1] with the parametrised spin
+       force over 3 mu N) and the parametrised spin
        ``c = G (a b)^1.5 C23 phi / (3 mu N)`` (Kalker's linear spin force over
        3 mu N);
+    4. ``chi = atan2(c, e)`` in [-pi/2, pi/2]: the share of spin. (A first table
+       over e/(1 + e) and c/(1 + |c|) separately was off by up to 40 % of mu N
+       where both saturate: there the force depends on e/c, which that grid does
+       not resolve; with (r, chi) full sliding is one smooth row in chi.)
     5. ``shape = (b_plus - b_minus) / (b_plus + b_minus)``: the shape number.
 
 Outputs at each node, normalised
@@ -44,7 +48,7 @@ Symmetry: mirroring y (t2 -> -t2) maps (eta, phi, shape) to (-eta, -phi,
 (eta >= 0) and every shape; a point with eta < 0 is mirrored.
 
 Interpolation: multilinear in the five inputs, clamped to the table's range
-(beyond the largest ratio or shape the end values are used; tau and omega
+(beyond the largest ratio or shape the end values are used; tau and chi
 cover their whole range).
 
 Table array (one float64 vector, so that kernels take it as one argument)::
@@ -167,7 +171,7 @@ def table_inputs(a, b, G, C11, C22, C23, mu, N, xi, eta, phi, shape):
     Returns
     -------
     (u0, u1, u2, u3, u4, mirror) : tuple of float
-        log10(a/b), psi, tau, omega, shape, and -1.0 when the point was
+        log10(a/b), psi, tau, chi, shape, and -1.0 when the point was
         mirrored (eta < 0; Fy and Mz change sign), else 1.0.
     """
     mirror = 1.0
@@ -183,7 +187,9 @@ def table_inputs(a, b, G, C11, C22, C23, mu, N, xi, eta, phi, shape):
     q = 3.0 * mu * N
     e = G * a * b * s / q
     c = G * (a * b) ** 1.5 * C23 * phi / q
-    return np.log10(a / b), psi, e / (1.0 + e), c / (1.0 + abs(c)), shape, mirror
+    r = np.sqrt(e * e + c * c)
+    chi = np.arctan2(c, e) if r > 0.0 else 0.0
+    return np.log10(a / b), psi, r / (1.0 + r), chi, shape, mirror
 
 
 @njit(cache=True)
