@@ -273,3 +273,37 @@ def test_dopri5_steps_past_its_minimum_step_size(tmp_path):
     assert s["stop_message"].startswith("DOPRI5 cannot meet solver.dopri_tolerance = 1e-12")
     r = read_run(out)
     assert r.stop_reason == "solver error" and not r.truncated and 0 < r.t[-1] < 0.02
+
+
+def test_creep_table_in_the_vehicle_run(tmp_path):
+    """tangential_model: table in a vehicle run: every logged creep force is what the table gives
+    for that contact's logged patch, load and creepages (a direct call of the lookup as the
+    second path), and the run is stable into the curve's transition."""
+    from railsim.analysis.creep_table import default_table_path
+    from railsim.contact.creep_table import table_creep
+    from railsim.contact.kalker import kalker_coeffs, load_kalker_table
+    from railsim.contact.models import Material
+    from railsim.contact.registry import ModelTables
+
+    if not default_table_path().is_file():
+        pytest.skip("no shipped creep table")
+    out = tmp_path / "t.mcap"
+    s = run_scenario(SCEN / "seed001_R450.yaml", out, ["contact.tangential_model=table", "distance=40",
+                                                       "output.channels=[wheelsets, contacts]"])
+    assert s["stop_reason"] == "completed"
+    r = read_run(out)
+    assert np.all(np.isfinite(r.wheelsets)) and np.abs(r.wheelsets[:, :, 1]).max() < 0.01
+    c = r.contacts
+    act = c["active"] > 0
+    mc = Contact()
+    mat = Material(E=mc.material.youngs_modulus, nu=mc.material.nu)
+    kc = load_kalker_table(require_c33=True).coef
+    tab = ModelTables.shared().ctab
+    idx = np.argwhere(act)
+    for k in idx[:: max(1, len(idx) // 300)]:
+        k = tuple(k)
+        a, b = c["a"][k], c["b"][k]
+        c11, c22, c23, _ = kalker_coeffs(a, b, mat.nu, kc)
+        f = table_creep(tab, a, b, mat.G, c11, c22, c23, mc.friction, c["normal_force"][k], c["xi"][k], c["eta"][k],
+                        c["phi"][k], 0.0)
+        assert_allclose(f, [c["Fx"][k], c["Fy"][k], c["Mz"][k]], rtol=1e-6, atol=1e-6)
