@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from railsim.contact import exact as ex
+from railsim.contact.exact_influence import _CACHE
 
 A, B, N, G, NU, MU = 6e-3, 5e-3, 10e3, 82e9, 0.28, 0.3
 XI, ETA, PHI = -1e-3, 1e-3, 0.5
@@ -27,7 +28,7 @@ FINEST = 100
 def _case(n, XI=XI, ETA=ETA, PHI=PHI):
     x, y, h = ex.ellipse_grid(A, B, N, G, NU, n, margin=0.05)
     t0 = time.perf_counter()
-    ex._CACHE.clear()
+    _CACHE.clear()
     inf = ex.influence_coefficients(n, n, x[1] - x[0], y[1] - y[0], G, NU)
     t_inf = time.perf_counter() - t0
     ex.solve_exact(x, y, h, G, NU, MU, XI, ETA, PHI, N=N, inf=inf, tol_normal=1e-8)  # warm-up

@@ -181,7 +181,7 @@ def solve_exact_case(case, file: str | None = None) -> dict:
         ``_fields``, the :class:`railsim.contact.exact.ExactResult` of each patch (for plots;
         not part of the JSON output).
     """
-    from railsim.contact.exact import influence_coefficients, solve_normal, solve_tangential
+    from railsim.contact.exact import exact_result, influence_coefficients, solve_normal, solve_tangential
 
     mat = Material(E=case.material.youngs_modulus, nu=case.material.nu)
     o = case.exact
@@ -242,7 +242,8 @@ def solve_exact_case(case, file: str | None = None) -> dict:
         if not itan.get("converged", True):
             raise RailsimInputError(f"the exact tangential solver did not converge in exact.max_iter = {o.max_iter} "
                                     "sweeps", file=file, field="exact.max_iter")
-        results.append(_result(p, pn, dlt, px, py, sx, sy, state, case.speed, {"normal": inorm, "tangential": itan}))
+        results.append(exact_result(p["x"], p["y"], pn, dlt, px, py, sx, sy, state, case.speed,
+                                    {"normal": inorm, "tangential": itan}))
     contacts = []
     for p, r, (_, dlt, _) in zip(patches, results, normals):
         d = _summary(r)
@@ -318,20 +319,6 @@ def _check_edges(pn, file):
     if edge.max() > 1e-3 * pn.max():
         raise RailsimInputError("the exact solver's contact area reaches the edge of its grid (potential contact "
                                 "area): raise exact.margin", file=file, field="exact.margin")
-
-
-def _result(p, pn, dlt, px, py, sx, sy, state, V, info):
-    from railsim.contact.exact import ExactResult
-
-    x, y = p["x"], p["y"]
-    dA = (x[1] - x[0]) * (y[1] - y[0])
-    mz = float((x[None, :] * py - y[:, None] * px).sum() * dA)
-    power = np.maximum(-(px * sx + py * sy), 0.0) * V
-    tau = np.hypot(px, py)
-    kk = np.unravel_index(np.argmax(tau), tau.shape)
-    return ExactResult(x, y, pn, px, py, state, sx, sy, power, float(px.sum() * dA), float(py.sum() * dA), mz,
-                       float(pn.sum() * dA), float(dlt), float((pn > 0).sum() * dA), float(tau[kk]),
-                       (float(x[kk[1]]), float(y[kk[0]])), info)
 
 
 def _summary(r) -> dict:
