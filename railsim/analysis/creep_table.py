@@ -40,12 +40,19 @@ _BIG = 1e4
 class TableGrid:
     """The five axes of a creep table and the exact solver's settings."""
 
+    # ratios: the force changes fastest between a/b = 3 and 10 (check of the first table: 7 % of mu N
+    # in the cell 5..10), hence sqrt(15) and sqrt(50) there
     log_ratio: list = field(default_factory=lambda: [math.log10(r) for r in
-                                                     (0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 3.0, 5.0, 10.0)])
+                                                     (0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 3.0, math.sqrt(15.0),
+                                                      5.0, math.sqrt(50.0), 10.0)])
     psi: list = field(default_factory=lambda: list(np.linspace(0.0, math.pi, 13)))
     tau: list = field(default_factory=lambda: [0.0, 0.04, 0.08, 0.12, 0.17, 0.23, 0.3, 0.4, 0.5, 0.62, 0.75,
                                                0.88, 1.0])
-    chi: list = field(default_factory=lambda: list(np.linspace(-0.5 * math.pi, 0.5 * math.pi, 13)))
+    # spin share: every 15 deg, and every 7.5 deg within 45 deg of pure creepage, where the force turns
+    # fastest near saturation (a small spin share rotates it by up to 30 deg over 15 deg of chi)
+    chi: list = field(default_factory=lambda: [math.radians(d) for d in
+                                               (-90, -75, -60, -45, -37.5, -30, -22.5, -15, -7.5, 0, 7.5, 15, 22.5,
+                                                30, 37.5, 45, 60, 75, 90)])
     shape: list = field(default_factory=lambda: [-0.6, -0.3, 0.0, 0.3, 0.6])
     nx: int = 32  #: elements of the exact solver along x
     ny: int = 32  #: and across
@@ -110,22 +117,58 @@ class _Patch:
 
 
 def _task(args):
-    """One (ratio, shape) pair: values of shape (n_psi, n_tau, n_chi, 3)."""
-    i0, i4, lr, sh, psi, tau, chi, nx, ny, nu, tol = args
-    p = _Patch(lr, sh, nx, ny, nu)
-    out = np.zeros((len(psi), len(tau), len(chi), 3))
+    """One (ratio, shape) pair: values of shape (n_psi, n_tau, n_chi, 3).
+
+    ``known`` holds values already solved (from a base table) and NaN where a node is to be solved.
+    """
+    i0, i4, lr, sh, psi, tau, chi, nx, ny, nu, tol, known = args
+    out = known.copy()
     worst = 0
+    if not np.isnan(out).any():
+        return i0, i4, out, worst
+    p = _Patch(lr, sh, nx, ny, nu)
     for j1, ps in enumerate(psi):
         for j3, om in enumerate(chi):
             start = None
             for j2, ta in enumerate(tau):
+                if not np.isnan(out[j1, j2, j3, 0]):
+                    start = None
+                    continue
                 v, start, info = p.solve(ps, ta, om, tol, start)
                 worst = max(worst, int(not info.get("converged", True)))
                 out[j1, j2, j3] = v
     return i0, i4, out, worst
 
 
-def build_table(grid: TableGrid | None = None, workers: int = 1, progress=None) -> tuple[np.ndarray, dict]:
+def _reuse(axes, grid: TableGrid, base) -> tuple[np.ndarray, int]:
+    """Values of ``base``'s nodes that are nodes of ``axes`` too (NaN elsewhere) and their count.
+
+    A node is reused when each of its five inputs equals one of the base table's axis values to 1e-9
+    and the base was solved with the same settings (nx, ny, nu, tol).
+    """
+    values = np.full(tuple(a.size for a in axes) + (3,), np.nan)
+    if base is None:
+        return values, 0
+    btab, bmeta = base
+    bs = bmeta.get("solver", {})
+    for key, mine in (("nx", grid.nx), ("ny", grid.ny), ("nu", grid.nu), ("tol", grid.tol)):
+        if bs.get(key) is None or not math.isclose(float(bs[key]), float(mine), rel_tol=1e-12):
+            raise ValueError(f"base table solved with {key} = {bs.get(key)}, this grid has {mine}: "
+                             "its nodes cannot be reused")
+    baxes, bvals, _ = CT.unpack_table(btab)
+    pos = []
+    for a, b in zip(axes, baxes):
+        j = np.array([int(np.argmin(np.abs(b - v))) for v in a])
+        hit = np.abs(b[j] - a) <= 1e-9
+        pos.append((np.flatnonzero(hit), j[hit]))
+    mine = np.ix_(*(p[0] for p in pos))
+    theirs = np.ix_(*(p[1] for p in pos))
+    values[mine] = bvals[theirs]
+    return values, int(np.prod([p[0].size for p in pos]))
+
+
+def build_table(grid: TableGrid | None = None, workers: int = 1, progress=None,
+                base: tuple[np.ndarray, dict] | None = None) -> tuple[np.ndarray, dict]:
     """Solve every node of ``grid`` with the exact solver.
 
     Parameters
@@ -136,6 +179,9 @@ def build_table(grid: TableGrid | None = None, workers: int = 1, progress=None) 
         Processes (1: in this process).
     progress : callable, optional
         ``progress(done, total)`` after each (ratio, shape) task.
+    base : (table, meta), optional
+        A table built with the same solver settings: its nodes that are nodes of ``grid`` too are
+        copied, not solved again (to refine a table).
 
     Returns
     -------
@@ -147,8 +193,9 @@ def build_table(grid: TableGrid | None = None, workers: int = 1, progress=None) 
 
     grid = grid or TableGrid()
     axes = grid.axes()
-    values = np.zeros(tuple(a.size for a in axes) + (3,))
-    tasks = [(i0, i4, float(lr), float(sh), axes[1], axes[2], axes[3], grid.nx, grid.ny, grid.nu, grid.tol)
+    values, reused = _reuse(axes, grid, base)
+    tasks = [(i0, i4, float(lr), float(sh), axes[1], axes[2], axes[3], grid.nx, grid.ny, grid.nu, grid.tol,
+              values[i0, :, :, :, i4])
              for i0, lr in enumerate(axes[0]) for i4, sh in enumerate(axes[4])]
     t0 = time.perf_counter()
     unconverged = 0
@@ -181,6 +228,9 @@ def build_table(grid: TableGrid | None = None, workers: int = 1, progress=None) 
                        "pressure p0 sqrt(1 - x^2/a^2 - y^2/b_pm^2)"},
             "nodes": int(values.size // 3), "unconverged_tasks": unconverged,
             "build_seconds": time.perf_counter() - t0, "workers": workers,
+            "reused_nodes": reused,
+            "base_build_seconds": float(base[1].get("build_seconds", 0.0)
+                                        + base[1].get("base_build_seconds", 0.0)) if base else 0.0,
             "railsim_version": getattr(railsim, "__version__", "unknown"),
             "built": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
     return CT.pack_table(axes, values, grid.nu), meta

@@ -47,9 +47,10 @@ Symmetry: mirroring y (t2 -> -t2) maps (eta, phi, shape) to (-eta, -phi,
 -shape) and (Fx, Fy, Mz) to (Fx, -Fy, -Mz). The table covers psi in [0, pi]
 (eta >= 0) and every shape; a point with eta < 0 is mirrored.
 
-Interpolation: multilinear in the five inputs, clamped to the table's range
-(beyond the largest ratio or shape the end values are used; tau and chi
-cover their whole range).
+Interpolation: cubic Hermite along tau and chi (slopes from three-point
+differences), linear along the ratio, psi and the shape; clamped to the
+table's range (beyond the largest ratio or shape the end values are used;
+tau and chi cover their whole range).
 
 Table array (one float64 vector, so that kernels take it as one argument)::
 
@@ -114,9 +115,73 @@ def _locate(tab, off, n, v):
     return lo, (v - tab[off + lo]) / (tab[off + lo + 1] - tab[off + lo])
 
 
+#: inputs interpolated by cubic Hermite polynomials (log10(a/b), psi, tau, chi, shape); the others linearly
+CUBIC = (False, False, True, True, False)
+
+
+@njit(cache=True)
+def _linear_weights(tab, off, n, v):
+    """First node and four weights of linear interpolation on the axis tab[off:off+n].
+
+    The nodes are i-1 .. i+2 of the cell i holding v; only the middle two carry weight.
+    """
+    i, t = _locate(tab, off, n, v)
+    return i - 1, (0.0, 1.0 - t, t, 0.0)
+
+
+@njit(cache=True)
+def _hermite_weights(tab, off, n, v):
+    """First node and four weights of cubic Hermite interpolation on the axis tab[off:off+n].
+
+    Piecewise cubic Hermite on the cell i holding v, with the slope at each node from the
+    three-point (quadratic) difference on the non-uniform nodes, one-sided at the ends of the
+    axis. It reproduces quadratics in the inner cells and linear functions everywhere, and the
+    node values at the nodes. The nodes are i-1 .. i+2; weights of nodes outside the axis are 0.
+    """
+    i, t = _locate(tab, off, n, v)
+    x0 = tab[off + i]
+    x1 = tab[off + i + 1]
+    h = x1 - x0
+    u = 1.0 - t
+    w0 = 0.0
+    w1 = (1.0 + 2.0 * t) * u * u
+    w2 = t * t * (3.0 - 2.0 * t)
+    w3 = 0.0
+    c = t * u * u * h  # coefficient of the slope at node i
+    if i == 0:
+        w2 += c / h
+        w1 -= c / h
+    else:
+        hm = x0 - tab[off + i - 1]
+        w2 += c * hm / (h * (hm + h))
+        w0 -= c * h / (hm * (hm + h))
+        w1 += c * (h - hm) / (hm * h)
+    c = -t * t * u * h  # coefficient of the slope at node i + 1
+    if i + 1 == n - 1:
+        w2 += c / h
+        w1 -= c / h
+    else:
+        hp = tab[off + i + 2] - x1
+        w3 += c * h / (hp * (h + hp))
+        w1 -= c * hp / (h * (h + hp))
+        w2 += c * (hp - h) / (h * hp)
+    return i - 1, (w0, w1, w2, w3)
+
+
+@njit(cache=True)
+def _axis_weights(tab, off, n, v, cubic):
+    if cubic:
+        return _hermite_weights(tab, off, n, v)
+    return _linear_weights(tab, off, n, v)
+
+
 @njit(cache=True)
 def table_lookup(tab, u0, u1, u2, u3, u4):
-    """Multilinear interpolation of the three outputs at the inputs (u0..u4).
+    """Interpolation of the three outputs at the inputs (u0..u4).
+
+    Tensor product of one-dimensional rules: cubic Hermite along the inputs flagged in
+    :data:`CUBIC` (tau and chi, where the forces bend most between nodes), linear along the
+    others; clamped to the table's range.
 
     Returns
     -------
@@ -134,11 +199,11 @@ def table_lookup(tab, u0, u1, u2, u3, u4):
     o3 = o2 + n2
     o4 = o3 + n3
     ov = o4 + n4
-    i0, w0 = _locate(tab, o0, n0, u0)
-    i1, w1 = _locate(tab, o1, n1, u1)
-    i2, w2 = _locate(tab, o2, n2, u2)
-    i3, w3 = _locate(tab, o3, n3, u3)
-    i4, w4 = _locate(tab, o4, n4, u4)
+    j0, w0 = _axis_weights(tab, o0, n0, u0, CUBIC[0])
+    j1, w1 = _axis_weights(tab, o1, n1, u1, CUBIC[1])
+    j2, w2 = _axis_weights(tab, o2, n2, u2, CUBIC[2])
+    j3, w3 = _axis_weights(tab, o3, n3, u3, CUBIC[3])
+    j4, w4 = _axis_weights(tab, o4, n4, u4, CUBIC[4])
     s4 = 3
     s3 = n4 * s4
     s2 = n3 * s3
@@ -147,20 +212,34 @@ def table_lookup(tab, u0, u1, u2, u3, u4):
     r0 = 0.0
     r1 = 0.0
     r2 = 0.0
-    for c in range(32):
-        b0 = c & 1
-        b1 = (c >> 1) & 1
-        b2 = (c >> 2) & 1
-        b3 = (c >> 3) & 1
-        b4 = (c >> 4) & 1
-        w = ((w0 if b0 else 1.0 - w0) * (w1 if b1 else 1.0 - w1) * (w2 if b2 else 1.0 - w2)
-             * (w3 if b3 else 1.0 - w3) * (w4 if b4 else 1.0 - w4))
-        if w == 0.0:
+    for a0 in range(4):
+        v0 = w0[a0]
+        if v0 == 0.0:
             continue
-        k = ov + (i0 + b0) * s0 + (i1 + b1) * s1 + (i2 + b2) * s2 + (i3 + b3) * s3 + (i4 + b4) * s4
-        r0 += w * tab[k]
-        r1 += w * tab[k + 1]
-        r2 += w * tab[k + 2]
+        k0 = ov + (j0 + a0) * s0
+        for a1 in range(4):
+            v1 = v0 * w1[a1]
+            if v1 == 0.0:
+                continue
+            k1 = k0 + (j1 + a1) * s1
+            for a2 in range(4):
+                v2 = v1 * w2[a2]
+                if v2 == 0.0:
+                    continue
+                k2 = k1 + (j2 + a2) * s2
+                for a3 in range(4):
+                    v3 = v2 * w3[a3]
+                    if v3 == 0.0:
+                        continue
+                    k3 = k2 + (j3 + a3) * s3
+                    for a4 in range(4):
+                        v4 = v3 * w4[a4]
+                        if v4 == 0.0:
+                            continue
+                        k = k3 + (j4 + a4) * s4
+                        r0 += v4 * tab[k]
+                        r1 += v4 * tab[k + 1]
+                        r2 += v4 * tab[k + 2]
     return r0, r1, r2
 
 

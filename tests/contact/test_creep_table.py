@@ -37,6 +37,35 @@ def test_pack_unpack_and_multilinear_interpolation_is_exact_on_linear_data():
     assert_allclose(CT.table_lookup(tab, 5.0, 0.0, 0.0, 0.0, 0.0), CT.table_lookup(tab, 1.0, 0.0, 0.0, 0.0, 0.0))
 
 
+def test_cubic_axes_reproduce_quadratics_in_their_inner_cells():
+    """Along tau and chi the lookup is cubic Hermite with three-point slopes: exact for quadratics away
+    from the axis ends (and linear along the other inputs), on non-uniform nodes."""
+    assert CT.CUBIC == (False, False, True, True, False)
+    axes = [np.array([-1.0, 0.0, 1.0]), np.array([0.0, 1.0, 3.0]), np.array([0.0, 0.1, 0.25, 0.5, 0.6, 1.0]),
+            np.array([-1.5, -0.9, -0.2, 0.0, 0.3, 1.1, 1.5]), np.array([-0.5, 0.5])]
+
+    def f(u):
+        return np.array([1.0 + 0.3 * u[0] + 2.0 * u[2] ** 2 - u[2] * 0.7 + 0.5 * u[3] ** 2 + u[2] * u[3],
+                         -0.2 * u[1] + 3.0 * u[3] ** 2 - u[2] ** 2 + 0.1 * u[4],
+                         u[2] * u[3] - 4.0 * u[2] ** 2 + u[4] * u[0]])
+
+    grids = np.meshgrid(*axes, indexing="ij")
+    vals = np.moveaxis(f(grids), 0, -1)
+    tab = CT.pack_table(axes, vals, 0.28)
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        u = [rng.uniform(axes[0][0], axes[0][-1]), rng.uniform(axes[1][0], axes[1][-1]),
+             rng.uniform(axes[2][1], axes[2][-2]), rng.uniform(axes[3][1], axes[3][-2]),
+             rng.uniform(axes[4][0], axes[4][-1])]
+        # the data are linear in u0, u1, u4 but the cross term u4*u0 is bilinear: exact for the tensor rule
+        assert_allclose(CT.table_lookup(tab, *u), f(u), rtol=1e-12, atol=1e-12)
+    # at the nodes: the node values
+    assert_allclose(CT.table_lookup(tab, 0.0, 1.0, 0.25, -0.2, 0.5), vals[1, 1, 2, 2, 1], rtol=0, atol=1e-14)
+    # a quadratic in tau is not reproduced in the end cells (one-sided slopes): the rule is not exact there
+    u = [0.0, 1.0, 0.05, 0.0, 0.5]
+    assert abs(CT.table_lookup(tab, *u)[0] - f(u)[0]) > 1e-4
+
+
 def test_mirror_symmetry_of_the_lookup():
     """(eta, phi, shape) -> (-eta, -phi, -shape) gives (Fx, -Fy, -Mz) (t2 -> -t2)."""
     tab, _, _ = _linear_table()
@@ -62,6 +91,24 @@ def test_builder_puts_each_exact_solution_at_its_node(small):
         p = _Patch(u[0], u[4], g.nx, g.ny, g.nu)
         want, _, _ = p.solve(u[1], u[2], u[3], g.tol)
         assert_allclose(CT.table_lookup(tab, *u), want, atol=2e-4)
+
+
+def test_a_refined_build_reuses_the_base_tables_nodes():
+    """Nodes shared with a base table are copied; the new nodes are solved; the result equals a fresh build."""
+    g1 = TableGrid(log_ratio=[0.0, 0.3], psi=[0.0, 1.0], tau=[0.0, 0.3, 1.0], chi=[-0.5, 0.5], shape=[0.0, 0.3],
+                   nx=12, ny=12)
+    g2 = TableGrid(log_ratio=[0.0, 0.2, 0.3], psi=[0.0, 0.5, 1.0], tau=[0.0, 0.3, 1.0], chi=[-0.5, 0.0, 0.5],
+                   shape=[0.0, 0.3], nx=12, ny=12)
+    base = build_table(g1)
+    tab, meta = build_table(g2, base=base)
+    fresh, _ = build_table(g2)
+    assert meta["reused_nodes"] == 2 * 2 * 3 * 2 * 2 and meta["nodes"] == 3 * 3 * 3 * 3 * 2
+    assert meta["base_build_seconds"] == base[1]["build_seconds"]
+    assert_allclose(CT.unpack_table(tab)[1], CT.unpack_table(fresh)[1], rtol=0, atol=1e-12)
+    g3 = TableGrid(log_ratio=[0.0, 0.3], psi=[0.0, 1.0], tau=[0.0, 0.3, 1.0], chi=[-0.5, 0.5], shape=[0.0, 0.3],
+                   nx=16, ny=16)
+    with pytest.raises(ValueError, match="nx"):
+        build_table(g3, base=base)
 
 
 def test_node_limits(small):
