@@ -305,6 +305,44 @@ def run(
         raise typer.Exit(1)
 
 
+@app.command("batch")
+@_friendly
+def batch(
+    study: Path = typer.Argument(..., help="Study YAML: a base scenario and the fields to sweep."),
+    workers: int = typer.Option(2, "--workers", "-j", min=1, max=256, help="Worker processes."),
+    scheduler: str = typer.Option("local", "--scheduler", help="local (process pool), dask-local (a Dask "
+                                  "LocalCluster) or the address of a Dask scheduler (tcp://host:8786)."),
+    out_dir: Optional[Path] = typer.Option(None, "--out-dir", "-o", help="Results folder (default: the study's "
+                                           "name in the working folder)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue a study in that folder: skip the runs done."),
+    csv: bool = typer.Option(False, "--csv", help="Write results.csv next to results.parquet."),
+):
+    """Run a study (grid, zipped lists or one factor at a time) on a process pool or a Dask cluster."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from railsim.batch import plan, run_study
+
+    st, specs = plan(study)  # every run resolved before anything runs
+    out = out_dir or Path(st.name)
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  TextColumn("ETA"), TimeRemainingColumn(), console=err_console, transient=False) as prog:
+        task = prog.add_task(f"{st.name}: runs", total=len(specs))
+
+        def cb(done, total, row):
+            prog.update(task, completed=done, total=total)
+            if row is not None:
+                swept = ", ".join(f"{k}={row[k]}" for k in row if k in specs[0].params)
+                prog.console.print(f"{row['run_id']} [{row['factor']}] {swept}: {row['status']} "
+                                   f"({row['wall_time_s']:.0f} s)" + (f" {row['message']}" if row["status"] not in
+                                                                      ("completed", "end of track") else ""),
+                                   highlight=False, markup=False)
+
+        res = run_study(study, out, workers=workers, scheduler=scheduler, resume=resume, csv=csv, progress=cb)
+    console.print(f"{res['runs']} runs: {res['ran']} run now, {res['skipped']} already done; status "
+                  + ", ".join(f"{k} {v}" for k, v in sorted(res["status"].items())), highlight=False)
+    console.print(f"wrote {res['table']}", markup=False)
+
+
 @app.command("info")
 @_friendly
 def info(run_file: Path = typer.Argument(..., help="MCAP file written by railsim run.")):
@@ -382,6 +420,20 @@ def plot_runs(
     console.print(f"wrote {p}")
 
 
+@plot_app.command("study")
+@_friendly
+def plot_study_cmd(
+    folder: Path = typer.Argument(..., help="Results folder of railsim batch (results.parquet and runs/)."),
+    wheelset: str = typer.Option("ws1", "--wheelset", help="Wheelset name (e.g. ws1, the leading one)."),
+    lead: str = typer.Option("axle", "--lead", help="Flange-contact lead: 'axle' or 'track' (see plot runs)."),
+):
+    """Seed-001 figures of a study: angle of attack and flange-contact lead against distance per sweep."""
+    from railsim.plots import plot_study
+
+    for p in plot_study(folder, wheelset=wheelset, lead=lead):
+        console.print(f"wrote {p}", markup=False)
+
+
 @app.command("profiles")
 def profiles():
     """List the profiles known by name."""
@@ -400,12 +452,13 @@ def schema(out_dir: Path = typer.Option(Path("schemas"), "--out-dir", "-o", help
     """Export JSON schemas of the configuration files (for editors)."""
     from railsim.config.contact import ContactCase, GeometryConfig
     from railsim.config.scenario import ScenarioConfig
+    from railsim.config.study import StudyConfig
     from railsim.config.track import TrackConfig
     from railsim.config.vehicle import VehicleConfig
 
     out_dir.mkdir(parents=True, exist_ok=True)
     for name, model in (("scenario", ScenarioConfig), ("vehicle", VehicleConfig), ("track", TrackConfig),
-                        ("contact_geometry", GeometryConfig), ("contact_case", ContactCase)):
+                        ("study", StudyConfig), ("contact_geometry", GeometryConfig), ("contact_case", ContactCase)):
         p = out_dir / f"{name}.schema.json"
         p.write_text(json.dumps(model.model_json_schema(), indent=2) + "\n")
         console.print(f"wrote {p}")
@@ -427,11 +480,13 @@ def table_build(
     grid: str = typer.Option("default", help="Table grid: default (the shipped table's) or small (a few hundred nodes, for tests)."),
     nx: Optional[int] = typer.Option(None, min=8, max=200, help="Elements of the exact solver per direction (default: the grid's)."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing table file."),
+    reuse: Optional[Path] = typer.Option(None, "--reuse", help="A table built with the same solver settings: "
+                                         "its nodes that are nodes of the new grid are copied, not solved again."),
 ):
     """Build a creep table over seed 000's inputs with the exact solver (:mod:`railsim.analysis.creep_table`)."""
     from rich.progress import BarColumn, Progress, TimeElapsedColumn, TimeRemainingColumn
 
-    from railsim.analysis.creep_table import TableGrid, build_table, save_table
+    from railsim.analysis.creep_table import TableGrid, build_table, load_table, save_table
 
     if grid not in ("default", "small"):
         raise RailsimInputError(f"unknown grid '{grid}' (expected default or small)", field="--grid")
@@ -440,11 +495,17 @@ def table_build(
     g = TableGrid() if grid == "default" else TableGrid.small()
     if nx is not None:
         g.nx = g.ny = nx
+    base = None
+    if reuse is not None:
+        if not reuse.is_file():
+            raise RailsimInputError(f"{reuse}: no such table file", field="--reuse")
+        base = load_table(reuse)
     if err_console.is_terminal:
         with Progress("[progress.description]{task.description}", BarColumn(), "{task.completed}/{task.total}",
                       TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, transient=False) as prog:
             task = prog.add_task("(ratio, shape) pairs", total=len(g.log_ratio) * len(g.shape))
-            tab, meta = build_table(g, workers=workers, progress=lambda done, total: prog.update(task, completed=done))
+            tab, meta = build_table(g, workers=workers, base=base,
+                                    progress=lambda done, total: prog.update(task, completed=done))
     else:  # a log file: one line per task
         t0 = time.perf_counter()
 
@@ -453,9 +514,10 @@ def table_build(
             typer.echo(f"{done}/{total} (ratio, shape) pairs, {el:.0f} s, about {el / done * (total - done):.0f} s left",
                        err=True)
 
-        tab, meta = build_table(g, workers=workers, progress=line)
+        tab, meta = build_table(g, workers=workers, progress=line, base=base)
     save_table(out, tab, meta)
-    console.print(f"wrote {out}: {meta['nodes']} nodes in {meta['build_seconds']:.0f} s on {workers} process(es)"
+    console.print(f"wrote {out}: {meta['nodes']} nodes ({meta['reused_nodes']} reused) in {meta['build_seconds']:.0f} s "
+                  f"on {workers} process(es)"
                   + (f"; {meta['unconverged_tasks']} task(s) with an unconverged node" if meta["unconverged_tasks"] else ""),
                   highlight=False)
 

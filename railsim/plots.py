@@ -406,5 +406,70 @@ def plot_runs(paths, wheelset: str = "ws1", labels=None, out=None, lead: str = "
     return _save(fig, out)
 
 
+# ---------------------------------------------------------------------- railsim plot study
+def _label(path: str, value) -> str:
+    """Short legend text of a swept value: the last part of its path; a file by its stem."""
+    if isinstance(value, str) and value.endswith((".yaml", ".yml")):
+        return Path(value).stem
+    name = {"speed.value": "V", "contact.friction": "mu", "vehicle.wheelsets.*.nominal_radius": "r0"}.get(
+        path, path.split(".")[-1])
+    if path == "vehicle.wheelsets.*.nominal_radius" and isinstance(value, (int, float)):
+        return f"d0 = {2000 * value:.0f} mm"
+    return f"{name} = {value:g}" if isinstance(value, float) else f"{name} = {value}"
+
+
+def plot_study(folder, wheelset: str = "ws1", lead: str = "axle") -> list[Path]:
+    """The seed-001 figures of a batch study: for each combination of the study's ``cross`` values
+    and each factor (one factor at a time: the base run and the factor's runs; grid or zip: all runs),
+    one PNG of the angle of attack and the flange-contact lead of ``wheelset`` against its station
+    (:func:`plot_runs`). Returns the PNG paths, written to ``FOLDER/plots/``."""
+    import json
+
+    import pyarrow.parquet as pq
+
+    folder = Path(folder)
+    table = folder / "results.parquet"
+    if not table.is_file():
+        raise RailsimInputError("no results.parquet: not a railsim batch folder", file=str(folder))
+    t = pq.read_table(table)
+    rows = t.to_pylist()
+    meta = t.schema.metadata or {}
+    try:
+        import yaml
+
+        study = yaml.safe_load(meta[b"railsim.study"].decode())
+        factors, cross, design = list(study["factors"]), list(study.get("cross") or {}), study.get("design", "grid")
+    except Exception:  # noqa: BLE001 - a table without its study: every run in one figure
+        factors, cross, design = [], [], "grid"
+    missing = [r["run_id"] for r in rows if not r.get("mcap") or not (folder / r["mcap"]).is_file()]
+    if missing:
+        raise RailsimInputError(f"{len(missing)} run(s) without their MCAP file (e.g. {missing[0]}): the figures "
+                                "need the runs (study field 'mcap: true')", file=str(table))
+    out_dir = folder / "plots"
+    out_dir.mkdir(exist_ok=True)
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        ckey = tuple(json.dumps(r.get(c)) for c in cross)
+        if design == "one_at_a_time":
+            facs = factors if r["factor"] == "base" else [r["factor"]]
+        else:
+            facs = ["all"]
+        for f in facs:
+            groups.setdefault((ckey, f), []).append(r)
+    paths = []
+    for (ckey, fac), rs in sorted(groups.items()):
+        if fac != "all":
+            rs = sorted(rs, key=lambda r: (r[fac] if isinstance(r[fac], (int, float)) else str(r[fac])))
+            labels = [_label(fac, r[fac]) for r in rs]
+        else:
+            labels = [", ".join(_label(f, r[f]) for f in factors) or r["run_id"] for r in rs]
+        cname = "_".join(_label(c, json.loads(v)).replace(" ", "") for c, v in zip(cross, ckey))
+        stem = "_".join(x for x in (cname, fac.split(".")[-1] if fac != "all" else "all") if x)
+        safe = "".join(ch if ch.isalnum() or ch in "-_=." else "_" for ch in stem)
+        paths.append(plot_runs([folder / r["mcap"] for r in rs], wheelset=wheelset, labels=labels,
+                               out=out_dir / f"{safe}.png", lead=lead))
+    return paths
+
+
 __all__ = ["FLANGE_ANGLE_DEG", "flange_lead", "load_run", "parse_labels", "parse_times", "patch_outline",
-           "plot_patches", "plot_runs"]
+           "plot_patches", "plot_runs", "plot_study"]

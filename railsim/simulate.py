@@ -27,50 +27,23 @@ from railsim.vehicle import coupling as C
 
 
 def apply_overrides(data: dict, sets: list[str], file: str | None = None) -> dict:
-    """Apply ``field.path=value`` overrides (values parsed as YAML) to scenario data."""
+    """Apply ``PATH=VALUE`` overrides to scenario data in place (:mod:`railsim.case` syntax)."""
+    from railsim.case import parse_override, set_path
+
     for item in sets or []:
-        if "=" not in item:
-            raise RailsimInputError(f"--set expects field.path=value, got {item!r}", file=file, field="--set")
-        key, val = item.split("=", 1)
-        node = data
-        parts = key.strip().split(".")
-        for p in parts[:-1]:
-            if not isinstance(node.get(p), dict):
-                node[p] = {} if node.get(p) is None else node[p]
-                if not isinstance(node[p], dict):
-                    raise RailsimInputError(f"cannot set '{key}': '{p}' is not a mapping", file=file, field=key)
-            node = node[p]
-        node[parts[-1]] = yaml.safe_load(val)
+        parts, value = parse_override(item, file)
+        set_path(data, parts, value, ScenarioConfig, item, file)
     return data
 
 
 def load_scenario_with_overrides(path, sets=None):
-    """Scenario config, vehicle config, track config and the resolved scenario dict."""
-    from pydantic import ValidationError
+    """Scenario config, vehicle config, track config, the scenario dict and the two file paths
+    (overrides applied; see :func:`railsim.case.resolve_case`)."""
+    from railsim.case import resolve_case
 
-    from railsim.config.base import load_model
-    from railsim.config.track import TrackConfig
-    from railsim.config.vehicle import VehicleConfig
-
-    path = Path(path)
-    data = load_yaml(path)
-    if not isinstance(data, dict):
-        raise RailsimInputError("expected a mapping of scenario fields", file=str(path))
-    data = apply_overrides(data, sets, str(path))
-    try:
-        sc = ScenarioConfig.model_validate(data)
-    except ValidationError as exc:
-        raise validation_error_to_input_error(exc, str(path), data) from None
-    vpath, tpath = sc.resolve(path.parent)
-    if vpath is None:
-        raise RailsimInputError(f"vehicle '{sc.vehicle}' not found (a file, or a name in vehicles/)",
-                                file=str(path), field="vehicle")
-    if tpath is None:
-        raise RailsimInputError(f"track '{sc.track}' not found (a file, or a name in tracks/)",
-                                file=str(path), field="track")
-    veh = load_model(vpath, VehicleConfig)
-    trk = load_model(tpath, TrackConfig)
-    return sc, veh, trk, data, vpath, tpath
+    case = resolve_case(path, sets)
+    return (case.scenario, case.vehicle, case.track, case.scenario.model_dump(mode="json"),
+            Path(case.vehicle_file), Path(case.track_file))
 
 
 def _git_revision() -> str:
@@ -153,29 +126,32 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
     out_path : str or Path, optional
         MCAP output (default: ``<scenario name>.mcap`` in the working folder).
     sets : list of str
-        ``field.path=value`` overrides.
+        ``PATH=VALUE`` overrides of the scenario, vehicle and track (:mod:`railsim.case`).
     progress : callable(dict) or None
         Called a few times per wall second with distance, time, real-time factor.
     floor : bool
         Replace the contact kernel by constant static wheel loads (the Exudyn
         floor of the benchmark; no wheel-rail physics).
     """
+    from railsim.case import resolve_case
+
+    return run_case(resolve_case(path, sets), out_path, progress=progress, floor=floor)
+
+
+def run_case(case, out_path=None, progress=None, floor=False) -> dict:
+    """Run one resolved case (:class:`railsim.case.Case`); stream results to MCAP; return the summary.
+
+    The case carries everything the run needs (absolute paths); nothing is read from the working
+    folder and only ``out_path`` is written. Other parameters: :func:`run_scenario`.
+    """
     import exudyn as exu
 
     from railsim.results import RunWriter
     from railsim.vehicle.model import VehicleModel
 
-    sc, veh, trk, data, vpath, tpath = load_scenario_with_overrides(path, sets)
-    if sc.contact.tangential_model == "table" and sc.contact.table.file is not None:
-        # a creep-table file is relative to the scenario that names it
-        f = Path(sc.contact.table.file)
-        if not f.is_absolute():
-            f = Path(path).resolve().parent / f
-        if not f.is_file():
-            raise RailsimInputError(f"creep table {f} not found (build one with 'railsim table build')",
-                                    file=str(path), field="contact.table.file")
-        sc = sc.model_copy(update={"contact": sc.contact.model_copy(
-            update={"table": sc.contact.table.model_copy(update={"file": str(f)})})})
+    sc, veh, trk = case.scenario, case.vehicle, case.track
+    path, vpath = case.scenario_file, case.vehicle_file
+    data = sc.model_dump(mode="json")
     V = sc.speed.si
     s0 = sc.start_station if sc.start_station is not None else default_start_station(veh)
     from railsim.track.alignment import Alignment
@@ -200,8 +176,10 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
     except OSError as exc:
         raise RailsimInputError(f"cannot create the output folder: {exc.strerror}", file=str(out_path)) from None
     meta = {"scenario": yaml.safe_dump(data, sort_keys=False), "scenario_file": str(path),
-            "vehicle_file": str(vpath), "track_file": str(tpath),
-            "vehicle": Path(vpath).read_text(), "track": Path(tpath).read_text(),
+            "vehicle_file": str(vpath), "track_file": str(case.track_file),
+            "vehicle": yaml.safe_dump(veh.model_dump(mode="json"), sort_keys=False),
+            "track": yaml.safe_dump(trk.model_dump(mode="json"), sort_keys=False),
+            "overrides": json.dumps(case.overrides), "case_key": case.key(),
             "git_revision": _git_revision(), "versions": json.dumps(_versions()),
             "time_step": repr(h), "solver": sc.solver.method, "speed_m_s": repr(V),
             "normal_model": sc.contact.normal_model, "tangential_model": sc.contact.tangential_model,
