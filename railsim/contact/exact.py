@@ -91,7 +91,8 @@ Tangential problem, steady rolling (:func:`solve_tangential`)
     B * v; the preconditioner is the nearest-neighbour part of the Jacobian
     along the rolling direction (B(0) = -B(-dx): FASTSIM's march, Kalker
     1982), inverted by marching each row from the leading edge, which leaves
-    GMRES 6-20 iterations per Newton step. See :func:`solve_tangential`.
+    GMRES 3-20 iterations per Newton step; inexact steps (Eisenstat-Walker
+    forcing) from FASTSIM-like start tractions. See :func:`solve_tangential`.
 
 Accuracy: the steady-state upwind difference is first order in dx, so the
 creep forces converge as O(dx) (see tests/contact/test_exact.py); the normal
@@ -103,6 +104,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from railsim.contact.exact_influence import Influence, influence_coefficients  # noqa: F401 (API)
 from railsim.contact.exact_tangential import solve_tangential  # noqa: F401 (API)
@@ -114,11 +116,147 @@ __all__ = ["ExactResult", "Influence", "influence_coefficients", "solve_normal",
 # --------------------------------------------------------------------------- normal problem
 
 
+@njit(cache=True)
+def _cg_direction(g, p, t, load, delta, conjugate, G_old):
+    """Gap and search direction of one Polonsky-Keer iteration, on S = {p > 0}.
+
+    Parameters
+    ----------
+    g : ndarray, shape (ny, nx)
+        h + A_nn * p on entry; the gap with the approach removed on return
+        (minus its mean over S for load control, minus ``delta`` otherwise).
+    p : ndarray
+        Pressure [Pa].
+    t : ndarray
+        Search direction, updated in place: g + (G / G_old) t on S
+        (``conjugate``), g on S otherwise, 0 off S.
+    load : bool
+        Load control.
+    delta : float
+        Approach [m] (displacement control).
+    conjugate : bool
+        Conjugate to the previous direction.
+    G_old : float
+        Previous sum of g^2 over S.
+
+    Returns
+    -------
+    G : float
+        Sum of g^2 over S.
+    nS : int
+        Elements in S (0: nothing done).
+    """
+    ny, nx = p.shape
+    nS = 0
+    gsum = 0.0
+    for j in range(ny):
+        for i in range(nx):
+            if p[j, i] > 0.0:
+                nS += 1
+                gsum += g[j, i]
+    if nS == 0:
+        return 0.0, 0
+    shift = gsum / nS if load else delta
+    G = 0.0
+    for j in range(ny):
+        for i in range(nx):
+            g[j, i] -= shift
+            if p[j, i] > 0.0:
+                G += g[j, i] * g[j, i]
+    ratio = G / G_old
+    for j in range(ny):
+        for i in range(nx):
+            if p[j, i] > 0.0:
+                t[j, i] = g[j, i] + ratio * t[j, i] if conjugate else g[j, i]
+            else:
+                t[j, i] = 0.0
+    return G, nS
+
+
+@njit(cache=True)
+def _cg_update(r, t, g, p, load, N, dA):
+    """Step along t of one Polonsky-Keer iteration, in place on p.
+
+    Parameters
+    ----------
+    r : ndarray, shape (ny, nx)
+        A_nn * t (its mean over S is removed for load control).
+    t, g : ndarray
+        Search direction and gap (:func:`_cg_direction`).
+    p : ndarray
+        Pressure [Pa]: ``p - tau t`` on S = {p > 0}, cut at 0; where p = 0 and
+        the gap is negative (overlap) ``-tau g`` enters the contact set;
+        scaled to the force ``N`` (load control).
+    load : bool
+        Load control.
+    N, dA : float
+        Normal force [N] and element area [m^2].
+
+    Returns
+    -------
+    status : int
+        0 done, 1 no step (t orthogonal to r on S, p untouched), 2 no
+        pressure left (p not scaled).
+    entered : bool
+        Some element entered the contact set (restart the conjugation).
+    err : float
+        sum |p - p_prev| / sum p (status 0).
+    """
+    ny, nx = p.shape
+    if load:
+        nS = 0
+        rsum = 0.0
+        for j in range(ny):
+            for i in range(nx):
+                if p[j, i] > 0.0:
+                    nS += 1
+                    rsum += r[j, i]
+        rbar = rsum / nS
+        for j in range(ny):
+            for i in range(nx):
+                r[j, i] -= rbar
+    denom = 0.0
+    num = 0.0
+    for j in range(ny):
+        for i in range(nx):
+            if p[j, i] > 0.0:
+                denom += r[j, i] * t[j, i]
+                num += g[j, i] * t[j, i]
+    if denom == 0.0:
+        return 1, False, 0.0
+    tau = num / denom
+    p_old = p.copy()
+    entered = False
+    for j in range(ny):
+        for i in range(nx):
+            v = p[j, i]
+            if v > 0.0:
+                v -= tau * t[j, i]
+                if v < 0.0:
+                    v = 0.0
+            if v == 0.0 and g[j, i] < 0.0:
+                entered = True
+                v -= tau * g[j, i]
+            p[j, i] = v
+    if load:
+        P = p.sum() * dA
+        if P <= 0.0:
+            return 2, entered, 0.0
+        c = N / P
+        for j in range(ny):
+            for i in range(nx):
+                p[j, i] *= c
+    tot = p.sum()
+    err = np.abs(p - p_old).sum() / tot if tot > 0.0 else 0.0
+    return 0, entered, err
+
+
 def solve_normal(inf, h, N=None, delta=None, tol=1e-10, maxit=1000, p_init=None):
     """Frictionless normal contact: pressure from the undeformed gap.
 
     Polonsky & Keer (1999) conjugate-gradient active-set method, with the
-    convolution by FFT (:class:`Influence`).
+    convolution by FFT (:class:`Influence`) and the element loops of each
+    iteration in :func:`_cg_direction` and :func:`_cg_update`.
 
     Parameters
     ----------
@@ -175,45 +313,15 @@ def solve_normal(inf, h, N=None, delta=None, tol=1e-10, maxit=1000, p_init=None)
     it = 0
     for it in range(1, maxit + 1):
         g = conv(p) + h
-        S = p > 0.0
-        if not S.any():
+        G_new, nS = _cg_direction(g, p, t, load, 0.0 if load else float(delta), flag, G_old)
+        if nS == 0:
             break
-        if load:
-            gbar = g[S].mean()
-            g -= gbar
-        else:
-            g -= delta
-        gS = g[S]
-        G_new = float(gS @ gS)
-        if flag:
-            t[S] = gS + (G_new / G_old) * t[S]
-        else:
-            t[S] = gS
-        t[~S] = 0.0
         G_old = G_new
-        r = conv(t)
-        if load:
-            r -= r[S].mean()
-        denom = float(r[S] @ t[S])
-        if denom == 0.0:
+        status, entered, e = _cg_update(conv(t), t, g, p, load, float(N) if load else 0.0, dA)
+        if status:
             break
-        tau = float(gS @ t[S]) / denom
-        p_old = p.copy()
-        p[S] -= tau * t[S]
-        p[p < 0.0] = 0.0
-        ol = (p == 0.0) & (g < 0.0)
-        if ol.any():
-            flag = False
-            p[ol] -= tau * g[ol]
-        else:
-            flag = True
-        if load:
-            P = p.sum() * dA
-            if P <= 0.0:
-                break
-            p *= N / P
-        tot = p.sum()
-        err = np.abs(p - p_old).sum() / tot if tot > 0.0 else 0.0
+        flag = not entered
+        err = e
         if err < tol:
             break
     if load:

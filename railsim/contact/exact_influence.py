@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.fft as sfft
+from numba import njit
 
 # --------------------------------------------------------------------------- influence numbers
 
@@ -67,6 +69,14 @@ class Influence:
         numbers (see the module docstring).
     fnn, fxx, fxy, fyy : ndarray
         rfft2 spectra of the zero-padded, wrapped kernels (2 ny x 2 nx).
+
+    Notes
+    -----
+    The products transform only what is needed: the real transform along x of
+    the ny rows that carry data, the complex one along y of the padded columns,
+    and back only the ny rows kept (:meth:`_forward`, :meth:`_inverse`): a
+    quarter less work than full 2 ny x 2 nx transforms, the same numbers to
+    rounding.
     """
 
     nx: int
@@ -84,25 +94,68 @@ class Influence:
     fxy: np.ndarray = field(repr=False)
     fyy: np.ndarray = field(repr=False)
 
+    def _forward(self, p):
+        """Spectrum of ``p`` (shape (..., ny, nx)) zero-padded to 2 ny x 2 nx, as rfft2 gives it."""
+        q = sfft.rfft(p, n=2 * self.nx, axis=-1)
+        return sfft.fft(q, n=2 * self.ny, axis=-2, overwrite_x=True)
+
+    def _inverse(self, q):
+        """The (..., ny, nx) corner of the inverse of a 2 ny x 2 nx half spectrum (irfft2)."""
+        r = sfft.ifft(q, axis=-2, overwrite_x=True)[..., :self.ny, :]
+        return sfft.irfft(r, n=2 * self.nx, axis=-1)[..., :self.nx]
+
     def conv(self, spec, p):
         """Discrete convolution ``sum_J K(I - J) p_J`` on the grid (DC-FFT, Liu et al. 2000)."""
-        ny, nx = self.ny, self.nx
-        q = np.fft.rfft2(p, s=(2 * ny, 2 * nx))
-        return np.fft.irfft2(q * spec, s=(2 * ny, 2 * nx))[:ny, :nx]
+        return self._inverse(self._forward(p) * spec)
 
     def normal_displacement(self, pn):
         """Normal displacement difference [m] of the pressure ``pn`` [Pa]."""
         return self.conv(self.fnn, pn)
 
+    def slip_product(self, p):
+        """Micro-slip ``B * p`` [-] of stacked tractions.
+
+        Parameters
+        ----------
+        p : ndarray, shape (2, ny, nx)
+            Tractions (px, py) [Pa].
+
+        Returns
+        -------
+        ndarray, shape (2, ny, nx)
+            The x and y micro-slip of the tractions alone (no rigid slip).
+        """
+        q = self._forward(p)
+        out = np.empty_like(q)
+        _slip_spectrum(self.fxx, self.fxy, self.fyy, q, out)
+        return self._inverse(out)
+
     def slip(self, px, py, wx, wy):
         """Micro-slip ``s = w + B * p`` [-] of tractions (px, py) [Pa] and rigid slip (wx, wy)."""
-        ny, nx = self.ny, self.nx
-        s2 = (2 * ny, 2 * nx)
-        qx = np.fft.rfft2(px, s=s2)
-        qy = np.fft.rfft2(py, s=s2)
-        sx = np.fft.irfft2(self.fxx * qx + self.fxy * qy, s=s2)[:ny, :nx]
-        sy = np.fft.irfft2(self.fxy * qx + self.fyy * qy, s=s2)[:ny, :nx]
-        return wx + sx, wy + sy
+        s = self.slip_product(np.stack([px, py]))
+        return wx + s[0], wy + s[1]
+
+
+@njit(cache=True)
+def _slip_spectrum(fxx, fxy, fyy, q, out):
+    """Spectrum of the slip product: ``out = [[fxx, fxy], [fxy, fyy]] q`` per frequency.
+
+    Parameters
+    ----------
+    fxx, fxy, fyy : ndarray of complex, shape (2 ny, nx + 1)
+        Kernel spectra (:class:`Influence`).
+    q : ndarray of complex, shape (2, 2 ny, nx + 1)
+        Spectra of the x and y tractions.
+    out : ndarray of complex, shape (2, 2 ny, nx + 1)
+        Output (may be ``q`` itself).
+    """
+    m0, m1 = fxx.shape
+    for a in range(m0):
+        for b in range(m1):
+            qx = q[0, a, b]
+            qy = q[1, a, b]
+            out[0, a, b] = fxx[a, b] * qx + fxy[a, b] * qy
+            out[1, a, b] = fxy[a, b] * qx + fyy[a, b] * qy
 
 
 def _spectrum(k, nx, ny):

@@ -250,3 +250,85 @@ def test_outputs_consistent():
     assert_allclose(r.tau_max, tau.max())
     assert r.area == pytest.approx(on.sum() * dA)
     assert_allclose(r.area, np.pi * a * b, rtol=0.05)
+
+
+def test_fft_products_match_full_padded_transforms():
+    # the pruned transforms of Influence (real along x on the ny data rows, complex along y,
+    # back only the ny rows kept) against plain rfft2/irfft2 of the 2 ny x 2 nx padding
+    nx, ny = 13, 7
+    inf = ex.influence_coefficients(nx, ny, 2e-4, 3e-4, G, NU)
+    rng = np.random.default_rng(3)
+    px, py = rng.standard_normal((2, ny, nx))
+    s2 = (2 * ny, 2 * nx)
+    qx, qy = np.fft.rfft2(px, s=s2), np.fft.rfft2(py, s=s2)
+    sx = np.fft.irfft2(inf.fxx * qx + inf.fxy * qy, s=s2)[:ny, :nx]
+    sy = np.fft.irfft2(inf.fxy * qx + inf.fyy * qy, s=s2)[:ny, :nx]
+    un = np.fft.irfft2(inf.fnn * qx, s=s2)[:ny, :nx]
+    b = inf.slip_product(np.stack([px, py]))
+    assert_allclose(b[0], sx, rtol=0, atol=1e-13 * np.abs(sx).max())
+    assert_allclose(b[1], sy, rtol=0, atol=1e-13 * np.abs(sy).max())
+    assert_allclose(inf.normal_displacement(px), un, rtol=0, atol=1e-13 * np.abs(un).max())
+    w = rng.standard_normal(2)
+    s = inf.slip(px, py, w[0], w[1])
+    assert_allclose(s[0], w[0] + sx, rtol=0, atol=1e-13 * np.abs(sx).max())
+
+
+def test_gmres_solves_a_nonsymmetric_system_with_and_without_restarts():
+    from railsim.contact.exact_tangential import _gmres
+
+    rng = np.random.default_rng(4)
+    n = 60
+    A = np.eye(n) * 3 + rng.standard_normal((n, n)) / np.sqrt(n) + np.triu(rng.random((n, n)), 1) / n
+    d = np.diag(A).copy()
+    b = rng.standard_normal(n)
+    x_ref = np.linalg.solve(A, b)
+
+    def matvec(v, out):
+        out[:] = A @ v
+
+    def prec(v, out):
+        out[:] = v / d
+
+    for restart in (30, 5):
+        x, its = _gmres(matvec, prec, b, 1e-10, 500, restart=restart)
+        assert np.linalg.norm(A @ x - b) <= 1e-10 * np.linalg.norm(b) * 1.0001
+        assert_allclose(x, x_ref, rtol=0, atol=1e-8 * np.abs(x_ref).max())
+        assert 0 < its < 500
+    assert _gmres(matvec, prec, np.zeros(n), 1e-10, 500)[1] == 0
+
+
+def test_forcing_terms():
+    from railsim.contact.exact_tangential import _forcing
+
+    assert _forcing(None, 1.0, None, 1e-8, False) == pytest.approx(0.3)
+    # fast convergence: 0.9 (|F_k| / |F_k-1|)^2, never below what the stopping test needs
+    assert _forcing(0.3, 1e-2, 1.0, 1e-8, False) == pytest.approx(0.9e-4)
+    assert _forcing(0.3, 1e-2, 1.0, 1e-5, False) == pytest.approx(1e-3)
+    # slow convergence: capped at 0.5; the safeguard keeps a large previous value from collapsing
+    assert _forcing(0.3, 1.0, 1.0, 1e-8, False) == pytest.approx(0.5)
+    assert _forcing(0.5, 1e-3, 1.0, 1e-8, False) == pytest.approx(0.9 * 0.25)
+    # no element slides: F is affine, solve the step to the stopping test
+    assert _forcing(0.3, 2.0, 4.0, 1e-8, True) == pytest.approx(0.5e-8)
+
+
+@pytest.mark.parametrize("creep", [(-2e-4, 1e-4, 0.1), (3e-4, 0.0, 0.0), (0.0, 0.0, 0.8), (-1e-3, 1e-3, 0.5)])
+def test_tangential_solution_does_not_depend_on_the_start(creep):
+    # the FASTSIM-like start (default), zero tractions and the converged solution itself give
+    # the same tractions to the tolerance; from the solution no Newton step is taken
+    a, b = 6e-3, 5e-3
+    x, y, h, inf = _grid(a, b, 30)
+    pn, _, _ = ex.solve_normal(inf, h, N=N, tol=1e-9)
+    mu = 0.3
+    px, py, sx, sy, st, info = ex.solve_tangential(inf, x, y, pn, mu, *creep)
+    assert info["converged"] and info["iterations"] <= 12
+    z = np.zeros_like(pn)
+    px0, py0, _, _, st0, info0 = ex.solve_tangential(inf, x, y, pn, mu, *creep, p_init=(z, z))
+    assert info0["converged"]
+    scale = mu * pn.max()
+    assert_allclose(px0, px, rtol=0, atol=1e-7 * scale)
+    assert_allclose(py0, py, rtol=0, atol=1e-7 * scale)
+    assert (st0 == st).all()
+    px1, py1, _, _, st1, info1 = ex.solve_tangential(inf, x, y, pn, mu, *creep, p_init=(px, py))
+    assert info1["iterations"] == 0 and info1["converged"]
+    assert_allclose(px1, px, rtol=0, atol=1e-7 * scale)
+    assert (st1 == st).all()
