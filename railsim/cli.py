@@ -337,7 +337,12 @@ def batch(
                                                                       ("completed", "end of track") else ""),
                                    highlight=False, markup=False)
 
-        res = run_study(study, out, workers=workers, scheduler=scheduler, resume=resume, csv=csv, progress=cb)
+        try:
+            res = run_study(study, out, workers=workers, scheduler=scheduler, resume=resume, csv=csv, progress=cb)
+        except KeyboardInterrupt:
+            err_console.print(f"interrupted: the table in {out} holds the runs that finished; continue with "
+                              "--resume", highlight=False)
+            raise typer.Exit(130)
     console.print(f"{res['runs']} runs: {res['ran']} run now, {res['skipped']} already done; status "
                   + ", ".join(f"{k} {v}" for k, v in sorted(res["status"].items())), highlight=False)
     console.print(f"wrote {res['table']}", markup=False)

@@ -61,7 +61,12 @@ def test_process_pool_and_local_dask_cluster_give_the_same_table_and_resume_skip
     study = _study(tmp_path)
     r1 = run_study(study, tmp_path / "pool", workers=2, scheduler="local")
     assert r1["runs"] == 4 and r1["ran"] == 4 and r1["status"] == {"completed": 4}
-    r2 = run_study(study, tmp_path / "dask", workers=2, scheduler="dask-local")
+    # a Dask cluster by its address (what --scheduler tcp://host:8786 does on a real cluster)
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        r2 = run_study(study, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    assert r2["ran"] == 4
     t1, t2 = _rows(tmp_path / "pool" / "results.parquet"), _rows(tmp_path / "dask" / "results.parquet")
     _same(t1, t2)
     row = next(iter(t1.values()))

@@ -19,7 +19,7 @@ def test_batch_one_run_then_resume_and_plot(tmp_path):
     p = tmp_path / "one.yaml"
     p.write_text(yaml.safe_dump(st))
     out = tmp_path / "res"
-    res = runner.invoke(app, ["batch", str(p), "-j", "1", "-o", str(out), "--csv"])
+    res = runner.invoke(app, ["batch", str(p), "-j", "1", "-o", str(out), "--csv", "--scheduler", "dask-local"])
     assert res.exit_code == 0, res.output
     assert "1 runs: 1 run now, 0 already done; status completed 1" in res.output
     assert (out / "results.parquet").is_file() and (out / "results.csv").is_file()
@@ -45,3 +45,39 @@ def test_a_bad_override_is_one_message_and_exit_code_2(tmp_path):
     p.write_text(yaml.safe_dump({**st, "desing": "grid"}))
     res = runner.invoke(app, ["batch", str(p)])
     assert res.exit_code == 2 and "desing" in res.output and "unknown field" in res.output
+
+
+def test_ctrl_c_leaves_a_readable_table_that_resume_completes(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import pyarrow.parquet as pq
+
+    st = {"name": "int", "scenario": str(ROOT / "scenarios" / "seed001_R450.yaml"),
+          "set": {"start_station": 100.0, "output.rate_hz": 50}, "design": "zip", "mcap": False,
+          "factors": {"distance": [0.3, 4.0, 4.1, 4.2]}}
+    p = tmp_path / "int.yaml"
+    p.write_text(yaml.safe_dump(st))
+    out = tmp_path / "res"
+    cmd = [sys.executable, "-c", "from railsim.cli import main; main()", "batch", str(p), "-j", "1", "-o", str(out)]
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, start_new_session=True)
+    table = out / "results.parquet"
+    t0 = time.time()
+    while not table.exists() and time.time() - t0 < 300 and proc.poll() is None:
+        time.sleep(0.2)
+    assert table.exists(), proc.communicate()
+    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in the terminal does: the whole process group
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err.decode()
+    assert b"--resume" in err
+    rows = pq.read_table(table).to_pylist()  # consistent: written atomically after each run
+    assert 1 <= len(rows) < 4 and rows[0]["distance"] == 0.3
+    res = runner.invoke(app, ["batch", str(p), "-j", "1", "-o", str(out), "--resume"])
+    assert res.exit_code == 0, res.output
+    done = sum(r["status"] not in ("interrupted", "error") for r in rows)  # an interrupted run is run again
+    assert f"{done} already done" in res.output
+    assert len(pq.read_table(table).to_pylist()) == 4
