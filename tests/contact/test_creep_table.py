@@ -127,10 +127,6 @@ def test_node_limits(small):
 
 
 @pytest.mark.skipif(not default_table_path().is_file(), reason="no shipped table")
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 9's target missed: the shipped table's 95th percentile is 5.3 % of mu N (median 0.74 %, worst "
-    "19 %, 200 points); the errors sit at mid creepage with a small spin share and large shape numbers, "
-    "which the 15-degree spin-share and 13-point modulus axes do not resolve (README, status)"))
 def test_shipped_table_against_the_exact_solver():
     """Issue 9's target: the interpolation error is at most 2 % of mu N at the 95th percentile of
     random points off the grid (the exact solver at the table's own grid as the truth)."""
