@@ -29,7 +29,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from railsim.config.base import load_yaml, validation_error_to_input_error
+from railsim.config.base import load_yaml, safe_load, validation_error_to_input_error
 from railsim.config.scenario import ScenarioConfig
 from railsim.config.track import TrackConfig
 from railsim.config.vehicle import VehicleConfig
@@ -107,7 +107,7 @@ def parse_override(item: str, file: str | None = None) -> tuple[list[str], Any]:
         raise RailsimInputError(f"override {item!r}: empty part in the path '{key.strip()}'", file=file,
                                 field="--set")
     try:
-        value = yaml.safe_load(val)
+        value = safe_load(val)
     except yaml.YAMLError as exc:
         raise RailsimInputError(f"override {item!r}: the value is not valid YAML ({exc})", file=file,
                                 field="--set") from None

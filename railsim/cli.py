@@ -23,8 +23,15 @@ plot_app = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Figure
 app.add_typer(plot_app, name="plot")
 table_app = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Creep tables from Kalker's exact theory: build and check.")
 app.add_typer(table_app, name="table")
-console = Console()
-err_console = Console(stderr=True)
+# messages are printed literally: a file name or value with [brackets] or :colons: is not markup
+console = Console(markup=False, emoji=False, highlight=False)
+err_console = Console(stderr=True, markup=False, emoji=False, highlight=False)
+
+
+def _styled(label: str, style: str, message: str):
+    from rich.text import Text
+
+    return Text.assemble((label, style), " ", str(message))
 
 
 def _friendly(fn):
@@ -273,7 +280,7 @@ def run(
 
     from railsim.simulate import run_scenario
 
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.fields[info]}"),
+    with Progress(TextColumn("{task.description}", style="bold", markup=False), BarColumn(), TextColumn("{task.fields[info]}", markup=False),
                   TimeElapsedColumn(), console=err_console, transient=False) as prog:
         task = prog.add_task(scenario.name, total=1.0, info="building the model...")
 
@@ -324,7 +331,7 @@ def batch(
 
     st, specs = plan(study)  # every run resolved before anything runs
     out = out_dir or Path(st.name)
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+    with Progress(TextColumn("{task.description}", style="bold", markup=False), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                   TextColumn("ETA"), TimeRemainingColumn(), console=err_console, transient=False) as prog:
         task = prog.add_task(f"{st.name}: runs", total=len(specs))
 
@@ -377,10 +384,10 @@ def replay(
     with err_console.status("building the Rerun recording..."):
         rep = build_replay(run_file, save=save, spawn=spawn)
     if rep.truncated or rep.note:
-        err_console.print(f"[bold yellow]warning:[/] {run_file}: {rep.note}; replayed the {rep.frames} readable "
-                          "step(s)", highlight=False)
+        err_console.print(_styled("warning:", "bold yellow", f"{run_file}: {rep.note}; replayed the {rep.frames} "
+                                  "readable step(s)"))
     for w in rep.warnings:
-        err_console.print(f"[bold yellow]warning:[/] {w}", highlight=False)
+        err_console.print(_styled("warning:", "bold yellow", w))
     console.print(f"replayed {rep.frames} steps of {run_file} in {rep.elapsed:.1f} s "
                   f"(read {rep.read_seconds:.1f} s, log {rep.log_seconds:.1f} s)")
     if rep.rrd:

@@ -97,7 +97,8 @@ def print_info(path, console: Console | None = None) -> None:
 def info_text(path, width: int = 100) -> str:
     """The same description as plain text."""
     buf = io.StringIO()
-    console = Console(file=buf, width=width, color_system=None, force_terminal=False, highlight=False)
+    console = Console(file=buf, width=width, color_system=None, force_terminal=False, highlight=False, markup=False,
+                      emoji=False)
     print_info(path, console)
     return buf.getvalue()
 
