@@ -273,7 +273,10 @@ def _solve_wheelset(case: Path, as_json: bool, out: Optional[Path]) -> None:
 def run(
     scenario: Path = typer.Argument(..., help="Scenario YAML (vehicle, track, speed, models, solver, output)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="MCAP output (default: <scenario name>.mcap)."),
-    sets: Optional[list[str]] = typer.Option(None, "--set", help="Override a field: --set speed.value=40 (repeatable)."),
+    sets: Optional[list[str]] = typer.Option(None, "--set", help="Override a field: --set speed.value=40, "
+                                             "--set vehicle.wheelsets.*.nominal_radius=0.33 (repeatable)."),
+    force: bool = typer.Option(False, "--force", help="Replace an existing -o file that is not an MCAP file "
+                               "(an existing MCAP file is replaced when the new run closes its file)."),
 ):
     """Simulate a vehicle on a track; stream results to MCAP; print a summary."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -288,7 +291,7 @@ def run(
             prog.update(task, completed=min(d["t"] / d["T"], 1.0) if d["T"] > 0 else 0.0,
                         info=f"{d['distance']:7.1f} m  t = {d['t']:6.2f} s  RTF {d['rtf']:5.2f}")
 
-        summary = run_scenario(scenario, out, sets or [], progress=cb)
+        summary = run_scenario(scenario, out, sets or [], progress=cb, force=force)
         prog.update(task, completed=1.0, info=f"{summary['distance']:7.1f} m  t = {summary['simulated_time']:6.2f} s  "
                                                  f"RTF {summary['real_time_factor']:5.2f}")
     t = Table(title=f"{summary['scenario']}: {summary['stop_reason']}", show_header=True)

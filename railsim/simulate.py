@@ -116,7 +116,7 @@ _STALL_CALLS = 7 * 12
 #: decades the guard may lower DOPRI5's minimum step size for one step
 _STALL_DECADES = 3
 
-def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> dict:
+def run_scenario(path, out_path=None, sets=None, progress=None, floor=False, force=False) -> dict:
     """Run one scenario file; stream results to MCAP; return the summary record.
 
     Parameters
@@ -135,14 +135,53 @@ def run_scenario(path, out_path=None, sets=None, progress=None, floor=False) -> 
     """
     from railsim.case import resolve_case
 
-    return run_case(resolve_case(path, sets), out_path, progress=progress, floor=floor)
+    return run_case(resolve_case(path, sets), out_path, progress=progress, floor=floor, force=force)
 
 
-def run_case(case, out_path=None, progress=None, floor=False) -> dict:
+def default_output(case) -> Path:
+    """``<scenario name>.mcap`` in the working folder, the name reduced to one safe file name
+    (a name like ``../x`` cannot write outside the folder)."""
+    name = "".join(ch if ch.isalnum() or ch in "-_.=+" else "_" for ch in Path(str(case.scenario.name)).name)
+    return Path((name.strip(".") or "run") + ".mcap")
+
+
+def check_output(out_path, case, force: bool = False) -> Path:
+    """The output file of a run, checked before anything is written.
+
+    Refused: one of the run's input files (scenario, vehicle, track, profile or creep-table file),
+    and an existing file that is not an MCAP file unless ``force``. An existing MCAP file is
+    replaced when the new run's file is closed (it is written as ``OUT.partial`` until then).
+    """
+    out_path = Path(out_path) if out_path else default_output(case)
+    target = out_path.resolve()
+    inputs = [case.scenario_file, case.vehicle_file, case.track_file, case.track.rail_profile,
+              case.scenario.contact.table.file] + [w.wheel_profile for w in case.vehicle.wheelsets]
+    for f in inputs:
+        if f and Path(f).is_file() and Path(f).resolve() == target:
+            raise RailsimInputError("the output is one of the run's input files: choose another -o",
+                                    file=str(out_path), field="-o")
+    if target.is_dir():
+        raise RailsimInputError("the output is a folder: give a file name", file=str(out_path), field="-o")
+    if target.exists() and not force:
+        with open(target, "rb") as fh:
+            magic = fh.read(8)
+        if magic != b"\x89MCAP0\r\n":
+            raise RailsimInputError("exists and is not an MCAP file: choose another -o, or give --force to "
+                                    "replace it", file=str(out_path), field="-o")
+    try:
+        out_path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise RailsimInputError(f"cannot create the output folder: {exc.strerror}", file=str(out_path)) from None
+    return out_path
+
+
+def run_case(case, out_path=None, progress=None, floor=False, force=False) -> dict:
     """Run one resolved case (:class:`railsim.case.Case`); stream results to MCAP; return the summary.
 
     The case carries everything the run needs (absolute paths); nothing is read from the working
-    folder and only ``out_path`` is written. Other parameters: :func:`run_scenario`.
+    folder and only ``out_path`` is written (:func:`check_output`; ``force`` replaces a file that
+    is not an MCAP file). SIGINT, SIGTERM and SIGHUP stop the run like Ctrl-C: stop reason
+    ``interrupted``, summary, file closed. Other parameters: :func:`run_scenario`.
     """
     import exudyn as exu
 
@@ -170,11 +209,7 @@ def run_case(case, out_path=None, progress=None, floor=False) -> dict:
     except ValueError as exc:
         raise RailsimInputError(str(exc), file=str(vpath)) from None
     h = model.creep_stiffness_step() if sc.solver.step == "auto" else float(sc.solver.step)
-    out_path = Path(out_path) if out_path else Path(f"{sc.name}.mcap")
-    try:
-        out_path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise RailsimInputError(f"cannot create the output folder: {exc.strerror}", file=str(out_path)) from None
+    out_path = check_output(out_path, case, force)
     meta = {"scenario": yaml.safe_dump(data, sort_keys=False), "scenario_file": str(path),
             "vehicle_file": str(vpath), "track_file": str(case.track_file),
             "vehicle": yaml.safe_dump(veh.model_dump(mode="json"), sort_keys=False),
@@ -185,8 +220,10 @@ def run_case(case, out_path=None, progress=None, floor=False) -> dict:
             "normal_model": sc.contact.normal_model, "tangential_model": sc.contact.tangential_model,
             "friction": repr(sc.contact.friction)}
     body_names = [b.name for b in model.bodies]
+    # written as OUT.partial and renamed when closed: an existing OUT stays until then, and a killed
+    # run leaves OUT.partial (readable up to its last complete chunk)
     writer = RunWriter(out_path, metadata=meta, body_names=body_names, wheelset_names=model.wheelset_names,
-                       channels=sc.output.channels)
+                       channels=sc.output.channels, partial=True)
     nb, nws = len(body_names), len(model.wheelset_names)
     pose = np.zeros((nb, 7))
     bvel = np.zeros((nb, 6))
@@ -256,10 +293,11 @@ def run_case(case, out_path=None, progress=None, floor=False) -> dict:
             return False
         return True
 
-    interrupted = {"flag": False}
+    interrupted = {"flag": False, "name": "Ctrl-C"}
 
-    def on_sigint(signum, frame):
+    def on_signal(signum, frame):
         interrupted["flag"] = True
+        interrupted["name"] = "Ctrl-C" if signum == signal.SIGINT else signal.Signals(signum).name
 
     def post_step(mbs, t):
         state["t"] = t
@@ -274,7 +312,7 @@ def run_case(case, out_path=None, progress=None, floor=False) -> dict:
                 return False
         if interrupted["flag"]:
             state["stop"] = "interrupted"
-            state["message"] = f"Ctrl-C at t = {t:.3f} s"
+            state["message"] = f"{interrupted['name']} at t = {t:.3f} s"
             return False
         wall = time.perf_counter() - state["wall0"]
         if sc.stop.wall_time is not None and wall > sc.stop.wall_time:
@@ -339,7 +377,10 @@ def run_case(case, out_path=None, progress=None, floor=False) -> dict:
         ti.newton.relativeTolerance = 1e-6
         ti.generalizedAlpha.spectralRadius = 0.8
     model.mbs.SetPostStepUserFunction(post_step)
-    old = signal.signal(signal.SIGINT, on_sigint) if _main_thread() else None
+    # SIGTERM and SIGHUP (a closed terminal, a scheduler's kill) end the run like Ctrl-C
+    stops = [sig for sig in (signal.SIGINT, getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None))
+             if sig is not None]
+    old = {sig: signal.signal(sig, on_signal) for sig in stops} if _main_thread() else {}
     wall0 = time.perf_counter()
     state["wall0"] = wall0
     error = None
@@ -356,8 +397,8 @@ def run_case(case, out_path=None, progress=None, floor=False) -> dict:
         # the stall guard's own message, not Exudyn's wrapping of it
         state["message"] = state.get("stall") or f"{type(exc).__name__}: {exc}"
     finally:
-        if old is not None:
-            signal.signal(signal.SIGINT, old)
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
     wall = time.perf_counter() - wall0
     t_end = state["t"]
     if state["stop"] is None:

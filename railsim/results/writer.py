@@ -28,6 +28,7 @@ behind it), so a process killed mid-run leaves a file that
 from __future__ import annotations
 
 import json
+import os
 from typing import Any
 
 import numpy as np
@@ -184,12 +185,17 @@ class RunWriter:
     chunk_size : int
         Uncompressed chunk size [bytes]; a chunk is written when it fills.
     compression : "zstd", "lz4" or "none"
+    partial : bool
+        Write to ``path + ".partial"`` and rename it to ``path`` when closed (an existing file
+        at ``path`` stays until then; a killed process leaves the ``.partial`` file, readable up
+        to its last complete chunk).
     """
 
     def __init__(self, path, *, metadata: dict[str, str], body_names: list[str],
                  wheelset_names: list[str], chunk_size: int = 256 * 1024,
-                 compression: str = "zstd", channels=CHANNEL_FAMILIES):
-        self.path = str(path)
+                 compression: str = "zstd", channels=CHANNEL_FAMILIES, partial: bool = False):
+        self.final_path = str(path)
+        self.path = self.final_path + ".partial" if partial else self.final_path
         self.channels = set(channels)
         unknown = self.channels - set(CHANNEL_FAMILIES)
         if unknown:
@@ -408,6 +414,9 @@ class RunWriter:
             self._w.finish()
         finally:
             self._file.close()
+        if self.path != self.final_path:  # finished: the file takes its name
+            os.replace(self.path, self.final_path)
+            self.path = self.final_path
 
     def __enter__(self) -> "RunWriter":
         return self
