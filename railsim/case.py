@@ -244,7 +244,8 @@ def _validate(model, data, file: str, overridden: list[tuple[str, list[str]]]):
         err = validation_error_to_input_error(exc, file, data)
         # an error at a field an override set: say which override
         for item, parts in overridden:
-            if err.field and (err.field == ".".join(parts) or err.field.startswith(".".join(parts) + ".")
+            path = ".".join(parts)
+            if err.field and (err.field == path or err.field.startswith(path + ".") or path.startswith(err.field + ".")
                               or _matches(err.field, parts)):
                 raise RailsimInputError(f"override {item!r}: {err.message}", file=file, field=err.field) from None
         raise err from None

@@ -66,7 +66,7 @@ class GeometryConfig(PlacementConfig):
     """Wheelset on track for the static contact geometry."""
 
     lateral_range_mm: float = Field(10.0, gt=0.0, le=30.0, description="lateral shifts from -range to +range [mm]")
-    step_mm: float = Field(0.1, gt=0.0, le=2.0, description="step of the lateral shift [mm]")
+    step_mm: float = Field(0.1, ge=1e-3, le=2.0, description="step of the lateral shift [mm] (1 um to 2 mm)")
     yaw_mrad: float = Field(0.0, ge=-50.0, le=50.0, description="wheelset yaw (angle of attack) [mrad]")
     conicity_amplitude_mm: float = Field(3.0, gt=0.0, le=20.0, description="amplitude for the EN 15302 equivalent conicity [mm]")
     conicity_convention: Literal["no_roll", "rigid_roll"] = Field("no_roll", description="delta_r used for the equivalent conicity: 'no_roll' (EN 15302: each wheel lowered onto its rail with the axle level; reproduces the standard's reference data) or 'rigid_roll' (the rigid wheelset resting on both rails, rolled)")
@@ -75,8 +75,9 @@ class GeometryConfig(PlacementConfig):
 
 class CurvatureGeometry(StrictModel):
     type: Literal["curvatures"]
-    A: float = Field(gt=0.0, description="curvature sum in the rolling plane [1/m]")
-    B: float = Field(gt=0.0, description="curvature sum in the lateral plane [1/m]")
+    A: float = Field(ge=1e-3, le=1e4, description="curvature sum in the rolling plane [1/m] (1e-3 to 1e4: "
+                     "radii from 0.1 mm to 1 km)")
+    B: float = Field(ge=1e-3, le=1e4, description="curvature sum in the lateral plane [1/m] (1e-3 to 1e4)")
 
 
 class SemiAxesGeometry(StrictModel):

@@ -44,12 +44,15 @@ from railsim.errors import RailsimInputError
 
 #: Largest cant magnitude accepted [mm] (practical limits are 150-200 mm).
 MAX_CANT_MM = 250.0
+#: longest segment and longest track [m] (the alignment is tabulated every 0.25 m)
+MAX_SEGMENT_M = 1e5
+MAX_TRACK_M = 2e5
 
 
 class _SegmentBase(StrictModel):
     """Fields common to every segment."""
 
-    length: float = Field(gt=0.0, description="length along the centre line [m]")
+    length: float = Field(gt=0.0, le=MAX_SEGMENT_M, description="length along the centre line [m] (at most 100 km)")
     gradient_permille: float = Field(
         0.0, ge=-100.0, le=100.0, description="vertical gradient [per mille], positive uphill"
     )
@@ -115,6 +118,9 @@ class TrackConfig(StrictModel):
                 raise ValueError(
                     f"segments {i - 1} and {i} are both transitions; put a tangent or a curve between them"
                 )
+        total = sum(s.length for s in segs)
+        if total > MAX_TRACK_M:
+            raise ValueError(f"the segments add up to {total:g} m; a track is at most {MAX_TRACK_M:g} m")
         return segs
 
     @property

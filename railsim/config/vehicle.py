@@ -18,14 +18,20 @@ from railsim.config.base import StrictModel, load_model
 
 Vec3 = tuple[float, float, float]
 Vec6 = tuple[float, float, float, float, float, float]
+#: a principal moment of inertia [kg m^2]: positive (a zero one divides the equations of motion by zero)
+Inertia = Annotated[float, Field(gt=0.0, le=1e7)]
+Inertia3 = tuple[Inertia, Inertia, Inertia]
+#: a body mass [kg] (a locomotive carbody is about 1e5 kg)
+Mass = Annotated[float, Field(gt=0.0, le=1e6)]
 
 
 class Body(StrictModel):
     """A rigid body."""
 
     name: str
-    mass: float = Field(gt=0.0, description="mass [kg]")
-    inertia: Vec3 = Field(description="principal moments Ixx, Iyy, Izz about the CG, body axes = vehicle axes [kg m^2]")
+    mass: Mass = Field(description="mass [kg], 0 < m <= 1e6")
+    inertia: Inertia3 = Field(description="principal moments Ixx, Iyy, Izz about the CG, body axes = vehicle axes "
+                              "[kg m^2], each 0 < I <= 1e7")
     cg: Vec3 = Field(description="centre of gravity in the vehicle frame [m]")
     shape: Literal["box", "wheelset", "axlebox"] = Field("box", description="drawing hint for the replay")
     size: Vec3 | None = Field(None, description="box size for drawing [m]")
@@ -35,8 +41,8 @@ class Wheelset(StrictModel):
     """A wheelset body with its wheels."""
 
     name: str
-    mass: float = Field(gt=0.0, description="mass [kg]")
-    inertia: Vec3 = Field(description="Ixx, Iyy (axle), Izz [kg m^2]")
+    mass: Mass = Field(description="mass [kg], 0 < m <= 1e6")
+    inertia: Inertia3 = Field(description="Ixx, Iyy (axle), Izz [kg m^2], each 0 < I <= 1e7")
     x: float = Field(description="longitudinal position of the axle in the vehicle frame [m]")
     nominal_radius: float = Field(0.46, gt=0.1, lt=1.0, description="wheel radius at the tape circle [m]")
     back_to_back: float = Field(1.360, gt=1.0, lt=2.0, description="back-to-back distance [m]")
