@@ -42,10 +42,10 @@ def _friendly(fn):
         try:
             return fn(*args, **kwargs)
         except RailsimInputError as exc:
-            err_console.print(f"[bold red]error:[/] {exc}", highlight=False)
+            err_console.print(_styled("error:", "bold red", exc), soft_wrap=True)
             raise typer.Exit(2)
         except (OSError, ValueError) as exc:
-            err_console.print(f"[bold red]error:[/] {exc}", highlight=False)
+            err_console.print(_styled("error:", "bold red", exc), soft_wrap=True)
             raise typer.Exit(2)
 
     return wrapper

@@ -28,6 +28,8 @@ def test_messages_are_printed_literally_not_as_markup(tmp_path):
     res = runner.invoke(app, ["run", str(p), "-o", str(tmp_path / "x.mcap")])
     assert res.exit_code == 2, res.output
     assert "[s]:x:[bold]" in res.output and "speedd" in res.output and "unknown field" in res.output
+    err = [ln for ln in res.output.splitlines() if ln.startswith("error: ")]
+    assert len(err) == 1 and "[s]:x:[bold]/a.yaml, field 'speedd'" in err[0] and "[/" not in res.output
 
 
 def test_a_key_given_twice_is_refused_with_its_lines(tmp_path):
