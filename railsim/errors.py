@@ -3,6 +3,18 @@
 from __future__ import annotations
 
 
+def printable(text: str) -> str:
+    """``text`` on one line: control characters (a newline in a value, an escape code) shown as
+    Python escapes (``\\n``, ``\\x1e``), so that a message stays one literal line."""
+    import unicodedata
+
+    text = str(text)
+    if all(ch.isprintable() for ch in text):
+        return text
+    return "".join(ch if ch.isprintable() or unicodedata.category(ch) == "Zs"
+                   else repr(ch)[1:-1] for ch in text)
+
+
 class RailsimInputError(ValueError):
     """Bad user input: names the file, the field and what was expected.
 
@@ -17,9 +29,9 @@ class RailsimInputError(ValueError):
     """
 
     def __init__(self, message: str, file: str | None = None, field: str | None = None):
-        self.message = message
-        self.file = None if file is None else str(file)
-        self.field = field
+        self.message = printable(message)
+        self.file = None if file is None else printable(str(file))
+        self.field = None if field is None else printable(str(field))
         super().__init__(self.__str__())
 
     def __str__(self) -> str:  # pragma: no cover - trivial
