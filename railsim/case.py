@@ -220,8 +220,11 @@ def _find_file(value: str, base: Path, folder: str) -> Path | None:
     root = Path(__file__).resolve().parents[1]
     for cand in (base / value, base / folder / value, root / folder / value, root / folder / f"{value}.yaml",
                  Path(value)):
-        if cand.is_file():
-            return cand.resolve()
+        try:
+            if cand.is_file():
+                return cand.resolve()
+        except (OSError, ValueError):  # a name the file system cannot hold (too long, NUL): not a file
+            continue
     return None
 
 
@@ -232,8 +235,11 @@ def _profile_path(spec: str, kind: str, base: Path) -> str:
     if spec in std or spec in ("60E1", "UIC60", "54E1", "S1002"):
         return spec
     for cand in (base / spec, Path(spec)):
-        if cand.is_file():
-            return str(cand.resolve())
+        try:
+            if cand.is_file():
+                return str(cand.resolve())
+        except (OSError, ValueError):
+            continue
     return spec  # unknown: the model's load names it with its field
 
 

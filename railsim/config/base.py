@@ -45,13 +45,21 @@ def safe_load(text):
     return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
 
 
+def is_file(path) -> bool:
+    """``Path(path).is_file()``, False for a name the file system cannot hold (too long, a NUL)."""
+    try:
+        return Path(path).is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def load_yaml(path: str | Path) -> Any:
     """Read a YAML file, turning I/O and syntax errors into :class:`RailsimInputError`.
 
     A key given twice in one mapping is an error naming the key and both lines.
     """
     p = Path(path)
-    if not p.is_file():
+    if not is_file(p):
         raise RailsimInputError("file not found", file=str(p))
     try:
         with p.open("r", encoding="utf-8") as fh:

@@ -13,7 +13,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, create_model, field_validator, model_validator
 
-from railsim.config.base import StrictModel
+from railsim.config.base import is_file, StrictModel
 from railsim.contact.registry import (CaseNormalName, CaseTangentialName, ExactOptions,  # noqa: F401
                                       FastsimOptions, NormalName, PolachOptions, TangentialName, options_fields)
 
@@ -57,7 +57,7 @@ class PlacementConfig(StrictModel):
         upd = {}
         for f in ("wheel", "rail", "wheel_right", "rail_right"):
             v = getattr(self, f)
-            if v and (base / v).is_file():
+            if v and is_file(base / v):
                 upd[f] = str(base / v)
         return self.model_copy(update=upd)
 
@@ -135,11 +135,11 @@ class ContactCase(ContactModelOptions):
     geometry: Annotated[Union[CurvatureGeometry, SemiAxesGeometry, ProfileGeometry],
                         Field(discriminator="type")]
     material: MaterialConfig = MaterialConfig()
-    normal_force: float | None = Field(None, gt=0.0, description="normal force [N]")
+    normal_force: float | None = Field(None, gt=0.0, le=1e7, description="normal force [N] (at most 10 MN)")
     approach: float | None = Field(None, gt=0.0, lt=0.005, description="approach (penetration) [m]")
     creepage: Creepage = Creepage()
     friction: float = Field(0.3, gt=0.0, le=2.0, description="friction coefficient mu")
-    speed: float = Field(20.0, gt=0.0, description="rolling speed [m/s] (Polach's falling friction; the exact solver's frictional power)")
+    speed: float = Field(20.0, gt=0.0, le=200.0, description="rolling speed [m/s] (Polach's falling friction; the exact solver's frictional power)")
     normal_model: CaseNormalName = Field("hertz", description="normal model (railsim.contact.registry; 'exact': Kalker's exact theory)")
     tangential_model: CaseTangentialName = Field("fastsim", description="tangential model (railsim.contact.registry; 'exact': Kalker's exact theory)")
     exact: ExactOptions = Field(default_factory=ExactOptions, description="options of the exact solver (normal_model and tangential_model 'exact')")

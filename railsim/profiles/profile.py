@@ -470,7 +470,9 @@ def load_profile(spec: str | Path, kind: str, smoothing: float | None = None,
     if name in std and ((kind == "wheel") != (name in STANDARD_WHEELS)):
         raise ProfileError(f"'{name}' is a {'wheel' if name in STANDARD_WHEELS else 'rail'} profile, "
                            f"but a {kind} profile was expected", file=file, field=field)
-    if not path.is_file():
+    from railsim.config.base import is_file
+
+    if not is_file(path):
         names = ", ".join(available_profiles()[kind])
         raise ProfileError(f"unknown {kind} profile '{name}': not a standard name ({names}) "
                            "and no such file", file=file, field=field)
