@@ -27,7 +27,10 @@ def parse_inclination(v) -> float:
     s = str(v).strip()
     m = re.fullmatch(r"1\s*[:/]\s*(\d+(?:\.\d+)?)", s)
     if m:
-        return math.atan(1.0 / float(m.group(1)))
+        n = float(m.group(1))
+        if not n >= 5.0:  # 1:5 is 11 degrees; rails are laid at 1:20 or 1:40
+            raise ValueError(f"a rail inclination 1:n needs n >= 5 (rails are laid at 1:20 or 1:40), got {v!r}")
+        return math.atan(1.0 / n)
     if s in ("0", "none", "vertical"):
         return 0.0
     raise ValueError(f"expected a ratio like '1:40' or an angle in rad, got {v!r}")
