@@ -361,9 +361,16 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = 1e9
     ti.explicit.computeEndOfStepAccelerations = False  # one RHS call per step saved (exudyn_notes.md)
+    method = sc.solver.method
+    if method == "auto":
+        # creep damping limits RK44 to the creep-stiffness step; well below 0.5 ms the implicit method wins
+        from railsim.vehicle.implicit import AUTO_IMPLICIT_BELOW
+
+        method = "implicit" if model.creep_stiffness_step() < AUTO_IMPLICIT_BELOW else "RK44"
     solver = {"RK44": exu.DynamicSolverType.RK44, "DOPRI5": exu.DynamicSolverType.DOPRI5,
-              "GeneralizedAlpha": exu.DynamicSolverType.GeneralizedAlpha}[sc.solver.method]
-    if sc.solver.method == "DOPRI5":
+              "GeneralizedAlpha": exu.DynamicSolverType.GeneralizedAlpha, "implicit": None}[method]
+    driver = None  # method implicit: railsim.vehicle.implicit.EventSwitchingSolver
+    if method == "DOPRI5":
         ti.automaticStepSize = True
         ti.relativeTolerance = sc.solver.dopri_tolerance
         ti.absoluteTolerance = sc.solver.dopri_tolerance * 1e-3
@@ -372,10 +379,22 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         # without a floor the error control shrinks the step without end
         ti.minimumStepSize = sc.solver.dopri_min_step
         model.watch = dopri_watch
-    if sc.solver.method == "GeneralizedAlpha":
+    if method == "GeneralizedAlpha":
+        if sc.solver.jacobian == "contact":
+            model.enable_contact_jacobian()
         ti.newton.absoluteTolerance = sc.solver.newton_tolerance
         ti.newton.relativeTolerance = 1e-6
         ti.generalizedAlpha.spectralRadius = 0.8
+    if method == "implicit":
+        from railsim.vehicle.implicit import EventSwitchingSolver
+
+        def common_settings(s):
+            s.solution.file.write = False
+            s.solution.sensors.writePeriod = 1e9
+
+        # h: the RK44 step across contact events (the creep-stiffness step when solver.step is auto)
+        driver = EventSwitchingSolver(model, sc.solver.implicit_step, h, sc.solver.event_window, common_settings,
+                                      newton_absolute=sc.solver.implicit_newton_tolerance)
     model.mbs.SetPostStepUserFunction(post_step)
     # SIGTERM and SIGHUP (a closed terminal, a scheduler's kill) end the run like Ctrl-C
     stops = [sig for sig in (signal.SIGINT, getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None))
@@ -388,7 +407,10 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         sample(0.0)
         state["next_out"] = dt_out
         if state["stop"] is None:
-            model.mbs.SolveDynamic(ss, solverType=solver)
+            if driver is not None:
+                driver.run(T_end, post_step)
+            else:
+                model.mbs.SolveDynamic(ss, solverType=solver)
     except KeyboardInterrupt:
         state["stop"], state["message"] = "interrupted", "KeyboardInterrupt"
     except Exception as exc:  # the solver failed: keep what was written
@@ -414,9 +436,18 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
                "real_time_factor": t_end / wall if wall > 0 else 0.0,
                "wall_per_simulated_second": wall / t_end if t_end > 0 else float("nan"),
                "time_step": h, "rhs_calls": model.calls,
-               "dopri_floor_lowered": state["floor_events"] if sc.solver.method == "DOPRI5" else None,
-               "calls_per_step": model.calls / max(1, round(t_end / h)) if sc.solver.method == "RK44" else None,
-               "output": str(out_path), "speed_m_s": V}
+               "dopri_floor_lowered": state["floor_events"] if method == "DOPRI5" else None,
+               "calls_per_step": model.calls / max(1, round(t_end / h)) if method == "RK44" else None,
+               "output": str(out_path), "speed_m_s": V, "solver_method": method}
+    if driver is not None:  # implicit: steps of both phases, Newton work, contact events, time in RK44
+        summary.update(driver.stats)
+        summary["implicit_step"] = sc.solver.implicit_step
+    if method == "GeneralizedAlpha" and "dynamicSolver" in model.mbs.sys:
+        it = model.mbs.sys["dynamicSolver"].it
+        summary["newton_iterations"] = int(it.newtonStepsCount)
+        summary["jacobians"] = int(it.newtonJacobiCount)
+    if model.jacobian is not None:
+        summary["contact_jacobian_kernel_calls"] = model.jacobian.kernel_calls
     for i, n in enumerate(model.wheelset_names):
         summary[f"max_aoa_mrad.{n}"] = float(1e3 * max_aoa[i])
         summary[f"max_lateral_mm.{n}"] = float(1e3 * max_lat[i])

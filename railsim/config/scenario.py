@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -12,11 +12,24 @@ from railsim.config.contact import ContactModelOptions, MaterialConfig
 from railsim.contact.registry import FastsimOptions, NormalName, TangentialName
 
 
+#: running speeds railsim accepts [m/s]: 0.36 km/h (below it the creep-limited step and the run
+#: length grow without bound) to 600 km/h (above the wheel-on-rail record, 574.8 km/h)
+SPEED_RANGE_M_S = (0.1, 600.0 / 3.6)
+
+
 class Speed(StrictModel):
     """Running speed with an explicit unit."""
 
     value: float = Field(gt=0.0)
     unit: Literal["km/h", "m/s"]
+
+    @model_validator(mode="after")
+    def _range(self):
+        lo, hi = SPEED_RANGE_M_S
+        if not lo <= self.si <= hi:
+            raise ValueError(f"speed {self.value:g} {self.unit} is outside {lo * 3.6:g}-{hi * 3.6:g} km/h "
+                             f"({lo:g}-{hi:.1f} m/s)")
+        return self
 
     @property
     def si(self) -> float:
@@ -25,10 +38,33 @@ class Speed(StrictModel):
 
 
 class Solver(StrictModel):
-    method: Literal["RK44", "DOPRI5", "GeneralizedAlpha"] = "RK44"
-    step: float | Literal["auto"] = Field(
-        "auto", description="time step [s]; 'auto': 0.5 ms, reduced at low speed where creep damping is stiff")
+    """Time integration.
+
+    ``method``: ``RK44`` (explicit, fixed step); ``DOPRI5`` (explicit, adaptive); ``GeneralizedAlpha``
+    (Exudyn's implicit Lie-group generalized-alpha at the fixed ``step``; stops where no implicit step
+    exists across a contact jump); ``implicit``: generalized-alpha at ``implicit_step`` between contact
+    events and RK44 at ``step`` for ``event_window`` after each (:mod:`railsim.vehicle.implicit`; the
+    fast method at low speed, where creep damping limits RK44 to ~0.1 ms steps); ``auto``: ``implicit``
+    where RK44 would need steps below 0.25 ms (below about 20 km/h for the Manchester wagon), else RK44.
+    """
+
+    method: Literal["RK44", "DOPRI5", "GeneralizedAlpha", "implicit", "auto"] = Field(
+        "RK44", description="RK44, DOPRI5, GeneralizedAlpha, implicit (generalized-alpha between contact "
+                            "events, RK44 across them) or auto (implicit at low speed, else RK44)")
+    step: Annotated[float, Field(gt=0.0, le=0.01)] | Literal["auto"] = Field(
+        "auto", description="time step [s], 0 < step <= 0.01 (implicit: of its RK44 phases); 'auto': 0.5 ms, "
+                            "reduced at low speed where creep damping is stiff")
     newton_tolerance: float = Field(1e-4, gt=0.0, description="GeneralizedAlpha absolute Newton tolerance")
+    jacobian: Literal["contact", "exudyn"] = Field(
+        "contact", description="GeneralizedAlpha: Newton Jacobian of the contact forces, 'contact' (finite "
+                               "differences of the contact kernel per wheelset, robust at contact jumps) or "
+                               "'exudyn' (Exudyn's numerical differentiation)")
+    implicit_step: float = Field(1e-3, gt=0.0, le=0.01,
+                                 description="implicit: generalized-alpha step between contact events [s]")
+    event_window: float = Field(0.03, gt=0.0, description="implicit: RK44 time after each contact event [s]")
+    implicit_newton_tolerance: float = Field(
+        10.0, gt=0.0, description="implicit: Newton tolerance on the residual force norm [N] (a step also "
+                                  "converges at 1e-3 of its initial residual)")
     dopri_tolerance: float = Field(1e-3, gt=0.0, description="DOPRI5 relative tolerance (absolute: 1e-3 of it)")
     dopri_min_step: float = Field(1e-4, gt=0.0, description="DOPRI5 smallest step [s] (contact jumps make the error control stall below it)")
 

@@ -11,7 +11,9 @@
   except the spin.
 * Wheel-rail contacts, bump stops, anti-roll bars, yaw stiffness and the speed
   holder: ONE ``ObjectGenericODE2`` over all nodes whose force user function calls
-  :func:`railsim.vehicle.coupling.vehicle_forces` once per RHS evaluation.
+  :func:`railsim.vehicle.coupling.vehicle_forces` once per RHS evaluation; for the implicit
+  integrators its ``jacobianUserFunction`` is the finite-difference Jacobian of that kernel
+  (:meth:`VehicleModel.enable_contact_jacobian`, :mod:`railsim.vehicle.implicit`).
 
 Initial state (documented choice): the vehicle is placed on the track with
 every body's reference frame on the track frame at its own station; the
@@ -316,6 +318,8 @@ class VehicleModel:
         #: called every 64th right-hand side (the run's DOPRI5 stall guard); None: nothing
         self.watch = None
         self.last_status = 0
+        #: :class:`railsim.vehicle.implicit.ContactJacobian` once :meth:`enable_contact_jacobian` ran
+        self.jacobian = None
 
         ncoord = 6 * n
         if floor:
@@ -376,12 +380,36 @@ class VehicleModel:
         q, R = _track_pose(self.align, s)
         return q + R @ np.array([0.0, p[1], p[2]])
 
-    def kernel_args(self) -> tuple:
-        """The containers :func:`railsim.vehicle.coupling.vehicle_forces` takes after ``q, q_t``."""
+    def kernel_args(self, private=False) -> tuple:
+        """The containers :func:`railsim.vehicle.coupling.vehicle_forces` takes after ``q, q_t``.
+
+        ``private=True``: fresh copies of every buffer the kernel writes (node states, scratch,
+        results, forces), so that extra evaluations (the implicit integrator's Jacobian) leave
+        the model's own results untouched.
+        """
         t = self.tables
-        return (self.nodes, self.rot, self.vint, self.velem, self.etab, self.align.table, self.vbuf, self.wtab,
-                self.rtab, self.gparams, self.mparams, t.kcoef, t.htab, t.stab, t.ctab, self.contacts, self.regions,
-                self.strips, self.ws_state, self.work, self.f)
+        written = (self.nodes, self.rot, self.vbuf, self.contacts, self.regions, self.strips, self.ws_state,
+                   self.work, self.f)
+        nodes, rot, vbuf, contacts, regions, strips, ws_state, work, f = (
+            tuple(a.copy() for a in written) if private else written)
+        return (nodes, rot, self.vint, self.velem, self.etab, self.align.table, vbuf, self.wtab,
+                self.rtab, self.gparams, self.mparams, t.kcoef, t.htab, t.stab, t.ctab, contacts, regions,
+                strips, ws_state, work, f)
+
+    def enable_contact_jacobian(self):
+        """Give the generic object the Jacobian of the contact forces (implicit integrators).
+
+        Sets :class:`railsim.vehicle.implicit.ContactJacobian` as the ``jacobianUserFunction``
+        of the vehicle's ``ObjectGenericODE2`` (instead of Exudyn's numerical differentiation)
+        and assembles again; returns it (its counters tell how often Newton asked for one).
+        """
+        from railsim.vehicle.implicit import ContactJacobian
+
+        if self.jacobian is None:
+            self.jacobian = ContactJacobian(self)
+            self.mbs.SetObjectParameter(self.generic, "jacobianUserFunction", self.jacobian.user_function)
+            self.mbs.Assemble()
+        return self.jacobian
 
     def evaluate(self, q, q_t):
         """One call of the contact/nonlinear kernel; fills ``self.f``, ``contacts``, ``ws_state``."""

@@ -22,6 +22,9 @@ runner = CliRunner()
     ("speed.value=1000", "seed001_R450.yaml", "speed", "outside 0.36-600 km/h"),
     ("track.segments.0.length=1.0e8", "seed001_R450.yaml", "segments.0.length", "less than or equal to 100000"),
     ("track.segments.0.length=.inf", "seed001_R450.yaml", "segments.0.length", "finite number"),
+    ("solver.step=0", "seed001_R450.yaml", "solver.step", "greater than 0"),
+    ("solver.step=false", "seed001_R450.yaml", "solver.step", "greater than 0"),
+    ("solver.step=-0.001", "seed001_R450.yaml", "solver.step", "greater than 0"),  # ran one step and said done
     ("track.inclination='1:0'", "seed001_R450.yaml", "inclination", "n >= 5"),
     ("track.inclination=1:0", "seed001_R450.yaml", "inclination", "1:40"),  # YAML 1.1 reads 1:0 as 60
 ])
