@@ -226,6 +226,14 @@ class VehicleModel:
 
             la = A_.R0.T @ (P - A_.pos0)
             lb = B_.R0.T @ (P - B_.pos0)
+            # on a wheelset the element acts on the axle (through its axlebox and bearing): the point
+            # is taken onto the axle line (body y), else it would turn with the wheelset's spin (an
+            # axlebox spring drawn at another height than the axle, e.g. a wheel radius changed
+            # by an override, then winds the spring up at V / r)
+            if A_.is_wheelset:
+                la = np.array([0.0, la[1], 0.0])
+            if B_.is_wheelset:
+                lb = np.array([0.0, lb[1], 0.0])
             ma = mbs.AddMarker(MarkerBodyRigid(bodyNumber=A_.body, localHT=exu.HT(rotation=Rj, translation=la)))
             # body B's joint frame must coincide with A's at rest: rotate by R_B^T R_A Rj
             mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=B_.body,

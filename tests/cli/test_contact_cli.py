@@ -91,7 +91,7 @@ def test_solve_semi_axes_and_profiles(tmp_path):
 
 @pytest.mark.parametrize("text, field, words", [
     ("geometry: {type: curvatures, A: 1.0, B: 2.0}\nnormal_forc: 1.0e5\n", "normal_forc", "unknown field"),
-    ("geometry: {type: curvatures, A: -1.0, B: 2.0}\nnormal_force: 1.0e5\n", "geometry.A", "greater than 0"),
+    ("geometry: {type: curvatures, A: -1.0, B: 2.0}\nnormal_force: 1.0e5\n", "geometry.A", "greater than or equal to 0.001"),
     ("geometry: {type: curvatures, A: 1.0, B: 2.0}\n", None, "exactly one of 'normal_force'"),
     ("geometry: {type: curvatures, A: 1.0, B: 2.0}\nnormal_force: 1.0e5\ntangential_model: fastsimm\n",
      "tangential_model", "fastsim"),

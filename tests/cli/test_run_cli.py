@@ -59,7 +59,8 @@ def test_ctrl_c_closes_the_file_with_its_reason(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "railsim.cli", "run", str(ROOT / "scenarios" / "hunting_straight.yaml"),
                           "-o", str(out), "--set", "duration=60"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     t0 = time.time()
-    while time.time() - t0 < 120 and (not out.exists() or out.stat().st_size < 300_000):
+    part = out.with_name(out.name + ".partial")  # the file as it is being written
+    while time.time() - t0 < 300 and (not part.exists() or part.stat().st_size < 300_000):
         time.sleep(0.2)
     p.send_signal(signal.SIGINT)
     p.wait(timeout=60)

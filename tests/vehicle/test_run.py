@@ -238,7 +238,7 @@ def test_creep_stiffness_estimate_predicts_the_explicit_stability_limit(tmp_path
     limit and the spin mode grows until the creep force saturates."""
     def max_xi(sets):
         out = tmp_path / "x.mcap"
-        s = run_scenario(SCEN / "seed001_R450.yaml", out, ["speed.value=10", "distance=3"] + sets)
+        s = run_scenario(SCEN / "seed001_R450.yaml", out, ["speed.value=10", "distance=3", "solver.method=RK44"] + sets)
         return s["time_step"], np.nanmax(np.abs(read_run(out).contacts["xi"]))
     h, xi_auto = max_xi([])
     _, xi_double = max_xi([f"solver.step={2 * h}"])
