@@ -1,6 +1,9 @@
 """Vehicle benchmark: wall seconds per simulated second, against the Exudyn floor in the same run.
 
-Run:  python benchmarks/bench_vehicle.py
+Run:  python benchmarks/bench_vehicle.py [CASE ...]
+
+With CASE arguments only the cases whose name contains one of them (case-insensitive) run,
+plus the floor, e.g. ``python benchmarks/bench_vehicle.py "hertz + creep" "curved patch 20 + creep"``.
 
 The Manchester wagon on the seed-001 R = 450 m track at 60 km/h (RK44,
 0.5 ms, output 200 Hz to MCAP), with Hertz + FASTSIM 10x10, Hertz + Polach,
@@ -16,7 +19,9 @@ patch + creep table <= 4 x floor (issue 9).
 from __future__ import annotations
 
 import statistics
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 from railsim.simulate import run_scenario
@@ -26,36 +31,48 @@ SCEN = ROOT / "scenarios" / "seed001_R450.yaml"
 SETS = ["contact.normal_model=hertz", "contact.tangential_model=fastsim", "solver.step=0.0005", "distance=60"]
 
 
-def main():
+CASES = (("Hertz + FASTSIM 10x10", False, []),
+         ("Hertz + Polach", False, ["contact.tangential_model=polach"]),
+         ("Exudyn floor (zero-cost contact)", True, []),
+         ("Hertz + FASTSIM, output 50 Hz", False, ["output.rate_hz=50"]),
+         ("Kik-Piotrowski + FASTSIM 10", False, ["contact.normal_model=kik_piotrowski"]),
+         ("curved patch 20 + FASTSIM 10", False, ["contact.normal_model=curved_patch"]),
+         ("Hertz + creep table", False, ["contact.tangential_model=table"]),
+         ("curved patch 20 + creep table", False, ["contact.normal_model=curved_patch",
+                                                   "contact.tangential_model=table"]))
+
+
+def main(select=()):
+    select = [s.lower() for s in select]
+    cases = [c for c in CASES if c[1] or not select or any(s in c[0].lower() for s in select)]
     rows = {}
     with tempfile.TemporaryDirectory() as d:
-        run_scenario(SCEN, Path(d) / "warm.mcap", SETS + ["distance=2"])  # JIT warm-up
-        run_scenario(SCEN, Path(d) / "warmf.mcap", SETS + ["distance=2"], floor=True)
-        for nm in ("kik_piotrowski", "curved_patch"):
-            run_scenario(SCEN, Path(d) / "warm.mcap", SETS + ["distance=2", f"contact.normal_model={nm}"])
-            run_scenario(SCEN, Path(d) / "warm.mcap", SETS + ["distance=2", f"contact.normal_model={nm}",
-                                                             "contact.tangential_model=table"])
-        for name, floor, extra in (("Hertz + FASTSIM 10x10", False, []),
-                                   ("Hertz + Polach", False, ["contact.tangential_model=polach"]),
-                                   ("Exudyn floor (zero-cost contact)", True, []),
-                                   ("Hertz + FASTSIM, output 50 Hz", False, ["output.rate_hz=50"]),
-                                   ("Kik-Piotrowski + FASTSIM 10", False, ["contact.normal_model=kik_piotrowski"]),
-                                   ("curved patch 20 + FASTSIM 10", False, ["contact.normal_model=curved_patch"]),
-                                   ("Hertz + creep table", False, ["contact.tangential_model=table"]),
-                                   ("curved patch 20 + creep table", False, ["contact.normal_model=curved_patch",
-                                                                              "contact.tangential_model=table"])):
+        for name, floor, extra in cases:  # JIT warm-up
+            run_scenario(SCEN, Path(d) / "warm.mcap", SETS + extra + ["distance=2"], floor=floor)
+        for name, floor, extra in cases:
+            # CPU time of the main thread per simulated second: the full run less a short one (the
+            # setup), so other jobs on the machine disturb it less than the wall time
+            c0 = time.thread_time()
+            s2 = run_scenario(SCEN, Path(d) / "short.mcap", SETS + extra + ["distance=2"], floor=floor)
+            cpu_short = time.thread_time() - c0
             w = []
+            cpu = []
             for k in range(3):
+                c0 = time.thread_time()
                 s = run_scenario(SCEN, Path(d) / f"{k}.mcap", SETS + extra, floor=floor)
+                cpu.append((time.thread_time() - c0 - cpu_short) / (s["simulated_time"] - s2["simulated_time"]))
                 w.append(s["wall_per_simulated_second"])
-            rows[name] = (statistics.median(w), s["calls_per_step"], s["simulated_time"])
+            rows[name] = (statistics.median(w), statistics.median(cpu), s["calls_per_step"], s["simulated_time"])
     floor = rows["Exudyn floor (zero-cost contact)"][0]
+    floor_cpu = rows["Exudyn floor (zero-cost contact)"][1]
     print("Manchester wagon, seed-001 R = 450 m, 60 km/h, RK44 0.5 ms, median of 3 runs")
-    print(f"{'case':36s} {'wall s / sim s':>15s} {'real-time factor':>17s} {'x floor':>8s} {'RHS calls/step':>15s}")
-    for name, (w, cps, T) in rows.items():
-        print(f"{name:36s} {w:15.3f} {1 / w:17.2f} {w / floor:8.2f} {cps:15.2f}")
-    print(f"(simulated {T:.2f} s per run)")
+    print(f"{'case':36s} {'wall s / sim s':>15s} {'real-time factor':>17s} {'x floor':>8s} {'RHS calls/step':>15s}"
+          f" {'CPU s / sim s':>14s} {'x floor (CPU)':>14s}")
+    for name, (w, c, cps, T) in rows.items():
+        print(f"{name:36s} {w:15.3f} {1 / w:17.2f} {w / floor:8.2f} {cps:15.2f} {c:14.3f} {c / floor_cpu:14.2f}")
+    print(f"(simulated {T:.2f} s per run; CPU: the main thread's CPU time per simulated second, a run less "
+          f"a 2 m run, which other jobs on the machine disturb less than the wall time)")
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

@@ -78,8 +78,8 @@ import math
 from numba import njit
 
 from railsim.contact import layout as L
-from railsim.contact.patch import finish_slot, line_graph, reference_depth, sample_interp
-from railsim.contact.strip_integrals import sun_forces
+from railsim.contact.patch import reference_depth
+from railsim.contact.strip_integrals import sun_forces_flat
 
 EPSILON = 0.55
 
@@ -102,16 +102,43 @@ def damping_factor(delta_dot, restitution, v0):
     return restitution + (1.0 - restitution) * (3.0 * r * r - 2.0 * r * r * r)
 
 
+# scratch layout of curved_patch_wheel's ``work`` (offsets; flat indexing, no array views, whose
+# reference counting costs more than the loops they serve here)
+_M = L.MAXS_REGION
+_Q = L.MAXSTRIP + 1
+_NW = L.NSTRIPS_WHEEL
+_CW = 0  #: wheel curve arc length at the region samples (M)
+_CR = _CW + _M  #: rail curve arc length (M)
+_MY = _CR + _M  #: mid points of the equal spaces, y (Q)
+_MZ = _MY + _Q  #: ... z (Q)
+_CM = _MZ + _Q  #: their arc length (Q)
+_QY = _CM + _Q  #: mid-surface resampled at equal arc length, y (Q)
+_QZ = _QY + _Q  #: ... z (Q)
+_DL = _QZ + _Q  #: penetration at the grid's strip centres (Q)
+_GNY = _DL + _Q  #: normal of the grid's segments, y (Q)
+_GNZ = _GNY + _Q  #: ... z (Q)
+_AU = _GNZ + _Q  #: strips of the wheel for eq. 8: u, w, x_L, delta, f, p0 (NW each)
+_AW = _AU + _NW
+_AXL = _AW + _NW
+_AD = _AXL + _NW
+_AF = _AD + _NW
+_AP = _AF + _NW
+_SW = _AP + _NW  #: scratch of the strip integrals and of _grid_penetrations (4 NW >= 6 Q)
+#: floats of ``work`` curved_patch_wheel uses
+WORK_SIZE = _SW + 4 * _NW
+
+
 @njit(cache=True)
-def _segment_normal(qy, qz, m, wyc, wzc):
+def _segment_normal(w, oy, oz, m, wyc, wzc):
     """Normal (eq. 3) of the resampled mid-surface on its segment m, oriented towards the wheel.
 
-    The tangent is the chord q_m -> q_m+1 (eq. 4-5: theta from the curve's slope, here
-    a central difference at the strip centre); the wheel centre lies at the point minus
-    (wyc, wzc), the wheel sample's offset from the centre.
+    The points are ``w[oy + m]``, ``w[oz + m]``. The tangent is the chord q_m -> q_m+1
+    (eq. 4-5: theta from the curve's slope, here a central difference at the strip centre);
+    the wheel centre lies at the point minus (wyc, wzc), the wheel sample's offset from the
+    centre.
     """
-    ty = qy[m + 1] - qy[m]
-    tz = qz[m + 1] - qz[m]
+    ty = w[oy + m + 1] - w[oy + m]
+    tz = w[oz + m + 1] - w[oz + m]
     tl = math.sqrt(ty * ty + tz * tz)
     ny = -tz / tl
     nz = ty / tl
@@ -122,22 +149,342 @@ def _segment_normal(qy, qz, m, wyc, wzc):
 
 
 @njit(cache=True)
-def _along(cum, n, s):
-    """Index i and fraction u of arc length s in the cumulative lengths cum[0..n-1]."""
-    if s <= cum[0]:
+def _walk(w, o, n, s, lo):
+    """Index i and fraction u of arc length s in the non-decreasing cumulative lengths
+    ``w[o + 0 .. o + n-1]``, searched from the index ``lo`` of the previous (smaller or
+    equal) s.
+
+    The same (i, u) as a bisection: i is the unique index with cum[i] <= s < cum[i+1]
+    (ends clamped: s <= cum[0] gives (0, 0), s >= cum[n-1] gives (n-2, 1)). Returns (i, u).
+    """
+    if s <= w[o]:
         return 0, 0.0
-    if s >= cum[n - 1]:
+    if s >= w[o + n - 1]:
         return n - 2, 1.0
-    lo = 0
-    hi = n - 1
+    while lo > 0 and w[o + lo] > s:
+        lo -= 1
+    while w[o + lo + 1] <= s:
+        lo += 1
+    d = w[o + lo + 1] - w[o + lo]
+    return lo, (s - w[o + lo]) / d if d > 0.0 else 0.0
+
+
+@njit(cache=True)
+def _monotone(R, n):
+    """+1 / -1 when the region's sample y (RG_WY, rows 1..n) never decreases / never increases
+    in the direction :func:`railsim.contact.patch.graph_eval` takes (up when y_n > y_1), else 0."""
+    up = R[n, L.RG_WY] > R[1, L.RG_WY]
+    for i in range(1, n):
+        d = R[i + 1, L.RG_WY] - R[i, L.RG_WY]
+        if (d < 0.0) if up else (d > 0.0):
+            return 0
+        if d != d:
+            return 0
+    return 1 if up else -1
+
+
+@njit(cache=True)
+def _locate(R, n, y, lo, mono):
+    """Interval row lo (1..n-1) of y among the region's sample y, from the hint lo.
+
+    For monotone samples (``mono`` = +1 up, -1 down, :func:`_monotone`) the interval
+    :func:`railsim.contact.patch.graph_eval`'s bisection finds is unique: with its test
+    P(i) = (y_i <= y) == up true on a prefix of the rows, the last row of rows 2..n-1 where P
+    holds, row 1 when there is none. A walk from any hint with the same test ends on the same
+    row. ``mono`` = 0 falls back to the bisection.
+    """
+    if mono > 0:
+        while lo > 1 and not (R[lo, L.RG_WY] <= y):
+            lo -= 1
+        while lo < n - 1 and R[lo + 1, L.RG_WY] <= y:
+            lo += 1
+        return lo
+    if mono < 0:
+        while lo > 1 and R[lo, L.RG_WY] <= y:
+            lo -= 1
+        while lo < n - 1 and not (R[lo + 1, L.RG_WY] <= y):
+            lo += 1
+        return lo
+    up = R[n, L.RG_WY] > R[1, L.RG_WY]
+    lo = 1
+    hi = n
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if cum[mid] <= s:
+        if (R[mid, L.RG_WY] <= y) == up:
             lo = mid
         else:
             hi = mid
-    d = cum[lo + 1] - cum[lo]
-    return lo, (s - cum[lo]) / d if d > 0.0 else 0.0
+    return lo
+
+
+@njit(cache=True)
+def _grid_penetrations(R, n, ns, wyc, wzc, mono, w):
+    """Steps 4-5 on the grid: normal (eq. 3) and penetration of strip m = 0..ns-1.
+
+    The penetration is the distance between the intersections of the normal line through the
+    strip centre with the rail and the wheel graphs: :func:`railsim.contact.patch.line_graph`
+    on each, the same Newton steps from t = 0 with the same cubic Hermite arithmetic, so the
+    same results. Written out here and run step by step over all 2 ns lines (a Newton step of
+    one line does not wait for the previous line's last step); the interval of each evaluation
+    is searched (:func:`_locate`) from the interval of the line's previous one, and the first
+    step of the two lines of a strip (both at its centre) shares the interval and the Hermite
+    basis. Reads the resampled mid-surface and fills the penetrations and normals of
+    curved_patch_wheel's ``w`` (layout ``_QY`` ...); returns (largest penetration, its strip).
+    """
+    # line (m, side) is line q = 2 m + side; its parameter at _SW + 2Q + q, its interval row
+    # at _SW + 4Q + q (0 once converged); the strip centres at _SW, _SW + Q
+    oc = _SW
+    ot = _SW + 2 * _Q
+    ol = _SW + 4 * _Q
+    for m in range(ns):
+        w[oc + m] = 0.5 * (w[_QY + m] + w[_QY + m + 1])
+        w[oc + _Q + m] = 0.5 * (w[_QZ + m] + w[_QZ + m + 1])
+        ny, nz = _segment_normal(w, _QY, _QZ, m, wyc, wzc)
+        w[_GNY + m] = ny
+        w[_GNZ + m] = nz
+    lo = 1
+    for m in range(ns):
+        py = w[oc + m]
+        pz = w[oc + _Q + m]
+        ny = w[_GNY + m]
+        nz = w[_GNZ + m]
+        # the first Newton step of both lines: t = 0, y = py, one interval and one set of
+        # Hermite basis values for the rail and the wheel graph
+        if mono > 0:
+            while lo > 1 and not (R[lo, L.RG_WY] <= py):
+                lo -= 1
+            while lo < n - 1 and R[lo + 1, L.RG_WY] <= py:
+                lo += 1
+        elif mono < 0:
+            while lo > 1 and R[lo, L.RG_WY] <= py:
+                lo -= 1
+            while lo < n - 1 and not (R[lo + 1, L.RG_WY] <= py):
+                lo += 1
+        else:
+            lo = _locate(R, n, py, lo, mono)
+        hi = lo + 1
+        ya = R[lo, L.RG_WY]
+        yb = R[hi, L.RG_WY]
+        h = yb - ya
+        u = 0.0
+        b0 = b1 = b2 = b3 = d0 = d1 = d2 = d3 = 0.0
+        if h != 0.0:
+            u = (py - ya) / h
+            u2 = u * u
+            u3 = u2 * u
+            b0 = 2 * u3 - 3 * u2 + 1
+            b1 = u3 - 2 * u2 + u
+            b2 = -2 * u3 + 3 * u2
+            b3 = u3 - u2
+            d0 = 6 * u2 - 6 * u
+            d1 = 3 * u2 - 4 * u + 1
+            d2 = -6 * u2 + 6 * u
+            d3 = 3 * u2 - 2 * u
+        for side in range(2):
+            q = 2 * m + side
+            if side == 0:
+                zcol = L.RG_RZ
+                scol = L.RG_RSL
+            else:
+                zcol = L.RG_WZ
+                scol = L.RG_WSL
+            if h == 0.0:
+                z = R[lo, zcol]
+                sl = R[lo, scol]
+            elif u < 0.0:
+                z = R[lo, zcol] + R[lo, scol] * (py - ya)
+                sl = R[lo, scol]
+            elif u > 1.0:
+                z = R[hi, zcol] + R[hi, scol] * (py - yb)
+                sl = R[hi, scol]
+            else:
+                za = R[lo, zcol]
+                zb = R[hi, zcol]
+                ma = R[lo, scol] * h
+                mb = R[hi, scol] * h
+                z = b0 * za + b1 * ma + b2 * zb + b3 * mb
+                sl = (d0 * za + d1 * ma + d2 * zb + d3 * mb) / h
+            t = 0.0
+            f = z - (pz + t * nz)
+            d = sl * ny - nz
+            w[ot + q] = t
+            w[ol + q] = 0.0
+            if d != 0.0:
+                step = f / d
+                w[ot + q] = t - step
+                if not (abs(step) < 1e-9):
+                    w[ol + q] = lo
+    for it in range(1, 8):
+        nact = 0
+        for q in range(2 * ns):
+            lo = int(w[ol + q])
+            if lo == 0:
+                continue
+            m = q >> 1
+            if q & 1:
+                zcol = L.RG_WZ
+                scol = L.RG_WSL
+            else:
+                zcol = L.RG_RZ
+                scol = L.RG_RSL
+            py = w[oc + m]
+            ny = w[_GNY + m]
+            nz = w[_GNZ + m]
+            t = w[ot + q]
+            y = py + t * ny
+            if mono > 0:
+                while lo > 1 and not (R[lo, L.RG_WY] <= y):
+                    lo -= 1
+                while lo < n - 1 and R[lo + 1, L.RG_WY] <= y:
+                    lo += 1
+            elif mono < 0:
+                while lo > 1 and R[lo, L.RG_WY] <= y:
+                    lo -= 1
+                while lo < n - 1 and not (R[lo + 1, L.RG_WY] <= y):
+                    lo += 1
+            else:
+                lo = _locate(R, n, y, lo, mono)
+            hi = lo + 1
+            ya = R[lo, L.RG_WY]
+            yb = R[hi, L.RG_WY]
+            h = yb - ya
+            if h == 0.0:
+                z = R[lo, zcol]
+                sl = R[lo, scol]
+            else:
+                u = (y - ya) / h
+                if u < 0.0:
+                    z = R[lo, zcol] + R[lo, scol] * (y - ya)
+                    sl = R[lo, scol]
+                elif u > 1.0:
+                    z = R[hi, zcol] + R[hi, scol] * (y - yb)
+                    sl = R[hi, scol]
+                else:
+                    za = R[lo, zcol]
+                    zb = R[hi, zcol]
+                    ma = R[lo, scol] * h
+                    mb = R[hi, scol] * h
+                    u2 = u * u
+                    u3 = u2 * u
+                    z = ((2 * u3 - 3 * u2 + 1) * za + (u3 - 2 * u2 + u) * ma + (-2 * u3 + 3 * u2) * zb
+                         + (u3 - u2) * mb)
+                    sl = ((6 * u2 - 6 * u) * za + (3 * u2 - 4 * u + 1) * ma + (-6 * u2 + 6 * u) * zb
+                          + (3 * u2 - 2 * u) * mb) / h
+            f = z - (w[oc + _Q + m] + t * nz)
+            d = sl * ny - nz
+            if d == 0.0:
+                w[ol + q] = 0.0
+                continue
+            step = f / d
+            w[ot + q] = t - step
+            if abs(step) < 1e-9:
+                w[ol + q] = 0.0
+            else:
+                w[ol + q] = lo
+                nact += 1
+        if nact == 0:
+            break
+    dmax = 0.0
+    imax = 0
+    for m in range(ns):
+        dm = w[ot + 2 * m] - w[ot + 2 * m + 1]
+        w[_DL + m] = dm
+        if dm > dmax:
+            dmax = dm
+            imax = m
+    return dmax, imax
+
+
+@njit(cache=True)
+def _finish_patch(out, k, c, strips, r0, n, fy_sum, fz_sum, cy, cz, R, nsamp, mono):
+    """:func:`railsim.contact.patch.finish_slot` for slot c of wheel k (its strips at rows
+    r0 .. r0 + n - 1), the same arithmetic: resultant, force-weighted point, equivalent ellipse,
+    double-elliptic shape and the profile coordinates of the point. Written with direct
+    indexing (no array views) and one interval search (:func:`_locate`) for the three region
+    columns read at the point (finish_slot's three ``sample_interp``)."""
+    fn = math.sqrt(fy_sum * fy_sum + fz_sum * fz_sum)
+    ftot = 0.0
+    xc = 0.0
+    yc = 0.0
+    zc = 0.0
+    area = 0.0
+    width = 0.0
+    pmax = 0.0
+    for j in range(r0, r0 + n):
+        f = strips[k, j, L.SP_FN]
+        ftot += f
+        xc += f * strips[k, j, L.SP_XC]
+        yc += f * strips[k, j, L.SP_PY]
+        zc += f * strips[k, j, L.SP_PZ]
+        area += 2.0 * strips[k, j, L.SP_XL] * strips[k, j, L.SP_W]
+        width += strips[k, j, L.SP_W]
+        if strips[k, j, L.SP_P0] > pmax:
+            pmax = strips[k, j, L.SP_P0]
+    out[k, c, L.NSTRIP] = n
+    if ftot <= 0.0 or fn <= 0.0:
+        out[k, c, L.FN] = 0.0
+        out[k, c, L.A] = 0.0
+        out[k, c, L.B] = 0.0
+        out[k, c, L.PMAX] = 0.0
+        return
+    xc /= ftot
+    yc /= ftot
+    zc /= ftot
+    # double-elliptic shape around the longest strip (strips run along increasing u)
+    jmax = r0
+    for j in range(r0, r0 + n):
+        if strips[k, j, L.SP_XL] > strips[k, jmax, L.SP_XL]:
+            jmax = j
+    jl = r0 + n - 1
+    ulo = strips[k, r0, L.SP_U] - 0.5 * strips[k, r0, L.SP_W]
+    uhi = strips[k, jl, L.SP_U] + 0.5 * strips[k, jl, L.SP_W]
+    if ulo > uhi:
+        ulo, uhi = uhi, ulo
+    out[k, c, L.AMAX] = strips[k, jmax, L.SP_XL]
+    out[k, c, L.B1] = strips[k, jmax, L.SP_U] - ulo
+    out[k, c, L.B2] = uhi - strips[k, jmax, L.SP_U]
+    # profile coordinates at the force-weighted point
+    sig_ = 1.0 if out[k, c, L.Y] >= 0.0 else -1.0
+    if nsamp >= 3:
+        out[k, c, L.Y_R] += sig_ * (yc - out[k, c, L.Y])
+        i = _locate(R, nsamp, yc, 1, mono)
+        h = R[i + 1, L.RG_WY] - R[i, L.RG_WY]
+        t = 0.0
+        if h != 0.0:
+            t = (yc - R[i, L.RG_WY]) / h
+            if t < 0.0:
+                t = 0.0
+            elif t > 1.0:
+                t = 1.0
+        out[k, c, L.Y_W] = (1.0 - t) * R[i, L.RG_YW] + t * R[i + 1, L.RG_YW]
+        out[k, c, L.S_W] = (1.0 - t) * R[i, L.RG_SW] + t * R[i + 1, L.RG_SW]
+        out[k, c, L.S_R] = (1.0 - t) * R[i, L.RG_SR] + t * R[i + 1, L.RG_SR]
+    ny = fy_sum / fn
+    nz = fz_sum / fn
+    out[k, c, L.FN] = fn
+    out[k, c, L.NX] = 0.0
+    out[k, c, L.NY] = ny
+    out[k, c, L.NZ] = nz
+    out[k, c, L.T1X] = 1.0
+    out[k, c, L.T1Y] = 0.0
+    out[k, c, L.T1Z] = 0.0
+    out[k, c, L.T2X] = 0.0
+    out[k, c, L.T2Y] = nz
+    out[k, c, L.T2Z] = -ny
+    # contact angle: + when the normal tilts towards the track centre (frames.py); the
+    # search's convention: n_y = -sig sin(gamma) for the wheel on side sig
+    sig = 1.0 if out[k, c, L.Y] >= 0.0 else -1.0
+    out[k, c, L.GAMMA] = math.atan2(-sig * ny, nz)
+    out[k, c, L.X] = xc
+    out[k, c, L.Y] = yc
+    out[k, c, L.Z] = zc
+    out[k, c, L.RX] = xc
+    out[k, c, L.RY] = yc - cy
+    out[k, c, L.RZ] = zc - cz
+    b = 0.5 * width
+    out[k, c, L.B] = b
+    out[k, c, L.A] = area / (math.pi * b) if b > 0.0 else 0.0
+    out[k, c, L.PMAX] = pmax
 
 
 @njit(cache=True)
@@ -166,116 +513,99 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
     stab : ndarray
         Influence table (:func:`railsim.contact.strip_integrals.influence_table`).
     work : ndarray
-        Scratch, at least 6 * MAXS_REGION + 12 * MAXSTRIP floats.
+        Scratch, at least :data:`WORK_SIZE` floats.
     """
     if nstrip > L.MAXSTRIP:
         nstrip = L.MAXSTRIP
     if nstrip < 2:
         nstrip = 2
-    M = L.MAXS_REGION
-    cw = work[0:M]
-    cr = work[M:2 * M]
-    my = work[2 * M:3 * M]
-    mz = work[3 * M:4 * M]
-    cm = work[4 * M:5 * M]
-    o1 = 5 * M
-    Q = L.MAXSTRIP + 1
-    qy = work[o1:o1 + Q]
-    qz = work[o1 + Q:o1 + 2 * Q]
-    o2 = o1 + 2 * Q
-    dl = work[o2:o2 + Q]  # penetration at the strip centres of the grid
-    o3 = o2 + Q
-    NW = L.NSTRIPS_WHEEL
-    au = work[o3:o3 + NW]
-    aw = work[o3 + NW:o3 + 2 * NW]
-    axl = work[o3 + 2 * NW:o3 + 3 * NW]
-    ad = work[o3 + 3 * NW:o3 + 4 * NW]
-    af = work[o3 + 4 * NW:o3 + 5 * NW]
-    ap = work[o3 + 5 * NW:o3 + 6 * NW]
+    w = work
     nall = 0
     for c in range(L.MAXC):
-        o = out[k, c]
-        o[L.NSTRIP] = 0.0
-        if o[L.ACTIVE] == 0.0:
+        out[k, c, L.NSTRIP] = 0.0
+        if out[k, c, L.ACTIVE] == 0.0:
             continue
         R = reg[k, c]
         n = int(R[0, L.RH_N])
         if n < 3:
-            o[L.FN] = 0.0
+            out[k, c, L.FN] = 0.0
             continue
         # 2. arc lengths of wheel and rail curves across the region (eqs. 1-2)
-        cw[0] = 0.0
-        cr[0] = 0.0
+        sw_ = 0.0
+        sr_ = 0.0
+        w[_CW] = 0.0
+        w[_CR] = 0.0
         for i in range(1, n):
             dy = R[i + 1, L.RG_WY] - R[i, L.RG_WY]
-            cw[i] = cw[i - 1] + math.sqrt(dy * dy + (R[i + 1, L.RG_WZ] - R[i, L.RG_WZ]) ** 2)
-            cr[i] = cr[i - 1] + math.sqrt(dy * dy + (R[i + 1, L.RG_RZ] - R[i, L.RG_RZ]) ** 2)
+            sw_ = sw_ + math.sqrt(dy * dy + (R[i + 1, L.RG_WZ] - R[i, L.RG_WZ]) ** 2)
+            sr_ = sr_ + math.sqrt(dy * dy + (R[i + 1, L.RG_RZ] - R[i, L.RG_RZ]) ** 2)
+            w[_CW + i] = sw_
+            w[_CR + i] = sr_
         # 3. N_S equal spaces on both; mid points; the mid-surface's arc length
         ns = nstrip
+        iw = 0
+        ir = 0
+        cm = 0.0
         for m in range(ns + 1):
-            iw, uw = _along(cw, n, cw[n - 1] * m / ns)
-            ir, ur = _along(cr, n, cr[n - 1] * m / ns)
+            iw, uw = _walk(w, _CW, n, sw_ * m / ns, iw)
+            ir, ur = _walk(w, _CR, n, sr_ * m / ns, ir)
             wy = (1.0 - uw) * R[iw + 1, L.RG_WY] + uw * R[iw + 2, L.RG_WY]
             wz = (1.0 - uw) * R[iw + 1, L.RG_WZ] + uw * R[iw + 2, L.RG_WZ]
             ry = (1.0 - ur) * R[ir + 1, L.RG_WY] + ur * R[ir + 2, L.RG_WY]
             rz = (1.0 - ur) * R[ir + 1, L.RG_RZ] + ur * R[ir + 2, L.RG_RZ]
-            my[m] = 0.5 * (wy + ry)
-            mz[m] = 0.5 * (wz + rz)
-            cm[m] = 0.0 if m == 0 else cm[m - 1] + math.sqrt((my[m] - my[m - 1]) ** 2 + (mz[m] - mz[m - 1]) ** 2)
-        Lm = cm[ns]
+            my = 0.5 * (wy + ry)
+            mz = 0.5 * (wz + rz)
+            if m > 0:
+                cm = cm + math.sqrt((my - w[_MY + m - 1]) ** 2 + (mz - w[_MZ + m - 1]) ** 2)
+            w[_MY + m] = my
+            w[_MZ + m] = mz
+            w[_CM + m] = cm
+        Lm = cm
         if Lm <= 0.0:
-            o[L.FN] = 0.0
+            out[k, c, L.FN] = 0.0
             continue
         ds = Lm / ns
         # resampled mid-surface at equal arc length: points q_m at m ds
+        i = 0
         for m in range(ns + 1):
-            i, u = _along(cm, ns + 1, m * ds)
-            qy[m] = (1.0 - u) * my[i] + u * my[i + 1]
-            qz[m] = (1.0 - u) * mz[i] + u * mz[i + 1]
+            i, u = _walk(w, _CM, ns + 1, m * ds, i)
+            w[_QY + m] = (1.0 - u) * w[_MY + i] + u * w[_MY + i + 1]
+            w[_QZ + m] = (1.0 - u) * w[_MZ + i] + u * w[_MZ + i + 1]
         # 4.-5. strip centres, normals and penetrations on the grid
         wyc = R[1, L.RG_WYC]
         wzc = R[1, L.RG_WZC]
-        dmax = 0.0
-        imax = 0
-        for m in range(ns):
-            py = 0.5 * (qy[m] + qy[m + 1])
-            pz = 0.5 * (qz[m] + qz[m + 1])
-            ny, nz = _segment_normal(qy, qz, m, wyc, wzc)
-            t_r = line_graph(R, n, L.RG_RZ, L.RG_RSL, py, pz, ny, nz)
-            t_w = line_graph(R, n, L.RG_WZ, L.RG_WSL, py, pz, ny, nz)
-            dl[m] = t_r - t_w
-            if dl[m] > dmax:
-                dmax = dl[m]
-                imax = m
+        mono = _monotone(R, n)
+        dmax, imax = _grid_penetrations(R, n, ns, wyc, wzc, mono, w)
         if dmax <= 0.0:
-            o[L.FN] = 0.0
+            out[k, c, L.FN] = 0.0
             continue
         dref = reference_depth(k, c, reg, dmax, p_min)
         thr = (1.0 - eps) * dref
-        if dl[imax] <= thr:
-            o[L.FN] = 0.0
+        if w[_DL + imax] <= thr:
+            out[k, c, L.FN] = 0.0
             continue
         # 6. patch limits around the deepest strip (eq. 6), in mid-surface arc length
         m_lo = imax
-        while m_lo > 0 and dl[m_lo - 1] > thr:
+        while m_lo > 0 and w[_DL + m_lo - 1] > thr:
             m_lo -= 1
         m_hi = imax
-        while m_hi < ns - 1 and dl[m_hi + 1] > thr:
+        while m_hi < ns - 1 and w[_DL + m_hi + 1] > thr:
             m_hi += 1
         if m_lo > 0:
-            ss = (m_lo - 0.5 + (thr - dl[m_lo - 1]) / (dl[m_lo] - dl[m_lo - 1])) * ds
+            ss = (m_lo - 0.5 + (thr - w[_DL + m_lo - 1]) / (w[_DL + m_lo] - w[_DL + m_lo - 1])) * ds
         else:
             ss = 0.0
         if m_hi < ns - 1:
-            se = (m_hi + 0.5 + (dl[m_hi] - thr) / (dl[m_hi] - dl[m_hi + 1])) * ds
+            se = (m_hi + 0.5 + (w[_DL + m_hi] - thr) / (w[_DL + m_hi] - w[_DL + m_hi + 1])) * ds
         else:
             se = Lm
         mstart = int(ss / ds)
         mend = int(se / ds)
         if mend > ns - 1:
             mend = ns - 1
-        S = strips[k, L.STRIP0[c]:L.STRIP0[c] + L.MAXSTRIP]
+        r0 = L.STRIP0[c]
         cnt = 0
+        ls = 1
         for m in range(mstart, mend + 1):
             lo = max(m * ds, ss)
             hi = min((m + 1) * ds, se)
@@ -289,9 +619,10 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
             if i > ns - 1:
                 i = ns - 1
                 u = 1.0
-            py = (1.0 - u) * qy[i] + u * qy[i + 1]
-            pz = (1.0 - u) * qz[i] + u * qz[i + 1]
-            ny, nz = _segment_normal(qy, qz, i, wyc, wzc)
+            py = (1.0 - u) * w[_QY + i] + u * w[_QY + i + 1]
+            pz = (1.0 - u) * w[_QZ + i] + u * w[_QZ + i + 1]
+            ny = w[_GNY + i]
+            nz = w[_GNZ + i]
             g = sc / ds - 0.5
             j = int(math.floor(g))
             if j < 0:
@@ -299,50 +630,73 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
             if j > ns - 2:
                 j = ns - 2
             v = g - j
-            dj = (1.0 - v) * dl[j] + v * dl[j + 1]
+            dj = (1.0 - v) * w[_DL + j] + v * w[_DL + j + 1]
             pen = dj - thr
-            kwx = sample_interp(R, n, L.RG_KWX, py)
+            # region columns at py, linear between the samples (patch.sample_interp)
+            if mono > 0:
+                while ls > 1 and not (R[ls, L.RG_WY] <= py):
+                    ls -= 1
+                while ls < n - 1 and R[ls + 1, L.RG_WY] <= py:
+                    ls += 1
+            elif mono < 0:
+                while ls > 1 and R[ls, L.RG_WY] <= py:
+                    ls -= 1
+                while ls < n - 1 and not (R[ls + 1, L.RG_WY] <= py):
+                    ls += 1
+            else:
+                ls = _locate(R, n, py, ls, mono)
+            hs = R[ls + 1, L.RG_WY] - R[ls, L.RG_WY]
+            tf = 0.0
+            if hs != 0.0:
+                tf = (py - R[ls, L.RG_WY]) / hs
+                if tf < 0.0:
+                    tf = 0.0
+                elif tf > 1.0:
+                    tf = 1.0
+            kwx = (1.0 - tf) * R[ls, L.RG_KWX] + tf * R[ls + 1, L.RG_KWX]
             xl = math.sqrt(2.0 * pen / kwx) if pen > 0.0 and kwx > 0.0 else 0.0
-            Sj = S[cnt]
-            Sj[L.SP_U] = sample_interp(R, n, L.RG_SW, py)
-            Sj[L.SP_W] = hi - lo
-            Sj[L.SP_XL] = xl
-            Sj[L.SP_XC] = sample_interp(R, n, L.RG_WX, py)
-            Sj[L.SP_PY] = py
-            Sj[L.SP_PZ] = pz
-            Sj[L.SP_NY] = ny
-            Sj[L.SP_NZ] = nz
-            Sj[L.SP_DELTA] = dj
-            Sj[L.SP_FX] = 0.0
-            Sj[L.SP_FY] = 0.0
-            au[nall] = Sj[L.SP_U]
-            aw[nall] = hi - lo
-            axl[nall] = xl
-            ad[nall] = dj
+            su = (1.0 - tf) * R[ls, L.RG_SW] + tf * R[ls + 1, L.RG_SW]
+            row = r0 + cnt
+            strips[k, row, L.SP_U] = su
+            strips[k, row, L.SP_W] = hi - lo
+            strips[k, row, L.SP_XL] = xl
+            strips[k, row, L.SP_XC] = (1.0 - tf) * R[ls, L.RG_WX] + tf * R[ls + 1, L.RG_WX]
+            strips[k, row, L.SP_PY] = py
+            strips[k, row, L.SP_PZ] = pz
+            strips[k, row, L.SP_NY] = ny
+            strips[k, row, L.SP_NZ] = nz
+            strips[k, row, L.SP_DELTA] = dj
+            strips[k, row, L.SP_FX] = 0.0
+            strips[k, row, L.SP_FY] = 0.0
+            w[_AU + nall] = su
+            w[_AW + nall] = hi - lo
+            w[_AXL + nall] = xl
+            w[_AD + nall] = dj
             nall += 1
             cnt += 1
-        o[L.NSTRIP] = cnt
-        o[L.DELTA] = dmax
+        out[k, c, L.NSTRIP] = cnt
+        out[k, c, L.DELTA] = dmax
     # 8. Sun et al.'s strip forces, all strips of the wheel in one problem (eq. 8)
     if nall > 0:
-        sun_forces(nall, au, aw, axl, ad, E, nu, stab, af, ap)
+        sun_forces_flat(nall, w, _AU, _AW, _AXL, _AD, _AF, _AP, _SW, E, nu, stab)
     # 9. vector sum per contact
     j = 0
     for c in range(L.MAXC):
-        o = out[k, c]
-        cnt = int(o[L.NSTRIP])
-        if o[L.ACTIVE] == 0.0 or cnt == 0:
-            if o[L.ACTIVE] != 0.0:
-                o[L.FN] = 0.0
+        cnt = int(out[k, c, L.NSTRIP])
+        if out[k, c, L.ACTIVE] == 0.0 or cnt == 0:
+            if out[k, c, L.ACTIVE] != 0.0:
+                out[k, c, L.FN] = 0.0
             continue
-        S = strips[k, L.STRIP0[c]:L.STRIP0[c] + L.MAXSTRIP]
+        r0 = L.STRIP0[c]
         fy = 0.0
         fz = 0.0
         for m in range(cnt):
-            S[m, L.SP_FN] = af[j]
-            S[m, L.SP_P0] = ap[j]
-            fy += af[j] * S[m, L.SP_NY]
-            fz += af[j] * S[m, L.SP_NZ]
+            f = w[_AF + j]
+            strips[k, r0 + m, L.SP_FN] = f
+            strips[k, r0 + m, L.SP_P0] = w[_AP + j]
+            fy += f * strips[k, r0 + m, L.SP_NY]
+            fz += f * strips[k, r0 + m, L.SP_NZ]
             j += 1
         R = reg[k, c]
-        finish_slot(o, S, cnt, fy, fz, cy, cz, R, int(R[0, L.RH_N]))
+        nr = int(R[0, L.RH_N])
+        _finish_patch(out, k, c, strips, r0, cnt, fy, fz, cy, cz, R, nr, _monotone(R, nr))

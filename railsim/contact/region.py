@@ -18,8 +18,77 @@ import numpy as np
 from numba import njit
 
 from railsim.contact import layout as L
-from railsim.contact.trace import _gap_at, _trace_point
-from railsim.profiles.profile import table_eval
+from railsim.contact.trace import _trace_point
+
+
+@njit(cache=True)
+def _gap(k, yw, wtab, wy0, wdy, rtab, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+         ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """Continuous vertical gap at wheel coordinate yw: :func:`railsim.contact.trace._gap_at`
+    with its two table interpolations (:func:`railsim.profiles.profile.table_eval`) and the
+    trace point (:func:`railsim.contact.trace._trace_point`) written out, the same arithmetic
+    and results. No call is left inside, so numba keeps no reference counts on the tables
+    around one: their atomic updates cost more than this arithmetic in the root searches that
+    call it in a loop (:func:`_zero_between`, the search's Brent minimisation)."""
+    sig = 1.0 if k == 0 else -1.0
+    # wheel table at yw: F, dF
+    nt = wtab.shape[0]
+    t = (yw - wy0) / wdy
+    i = int(np.floor(t))
+    if i < 0:
+        i = 0
+    elif i > nt - 2:
+        i = nt - 2
+    u = t - i
+    if u < 0.0 or u > 1.0:
+        j = 0 if u < 0.0 else nt - 1
+        yj = wy0 + wdy * j
+        F = wtab[j, 0] + wtab[j, 1] * (yw - yj)
+        dF = wtab[j, 1]
+    else:
+        u2 = u * u
+        u3 = u2 * u
+        h00 = 2 * u3 - 3 * u2 + 1
+        h10 = u3 - 2 * u2 + u
+        h01 = -2 * u3 + 3 * u2
+        h11 = u3 - u2
+        F = h00 * wtab[i, 0] + h10 * wdy * wtab[i, 1] + h01 * wtab[i + 1, 0] + h11 * wdy * wtab[i + 1, 1]
+        dF = h00 * wtab[i, 1] + h10 * wdy * wtab[i, 2] + h01 * wtab[i + 1, 1] + h11 * wdy * wtab[i + 1, 2]
+    # px, py, pz, r = _trace_point(...), written out (px is not needed)
+    uu = sig * (dtc + yw)
+    r = r0 + F
+    rp = sig * dF
+    ct = rp * ax / q
+    if ct > 1.0:
+        ct = 1.0
+    elif ct < -1.0:
+        ct = -1.0
+    st = np.sqrt(1.0 - ct * ct)
+    py = cy + uu * ay + r * (ct * b1y + st * b2y)
+    pz = cz + uu * az + r * (ct * b1z + st * b2z)
+    eta = sig * py - hg
+    # rail table at eta: height
+    nt = rtab.shape[0]
+    t = (eta - ry0) / rdy
+    i = int(np.floor(t))
+    if i < 0:
+        i = 0
+    elif i > nt - 2:
+        i = nt - 2
+    u = t - i
+    if u < 0.0 or u > 1.0:
+        j = 0 if u < 0.0 else nt - 1
+        yj = ry0 + rdy * j
+        zr = rtab[j, 0] + rtab[j, 1] * (eta - yj)
+    else:
+        u2 = u * u
+        u3 = u2 * u
+        h00 = 2 * u3 - 3 * u2 + 1
+        h10 = u3 - 2 * u2 + u
+        h01 = -2 * u3 + 3 * u2
+        h11 = u3 - u2
+        zr = h00 * rtab[i, 0] + h10 * rdy * rtab[i, 1] + h01 * rtab[i + 1, 0] + h11 * rdy * rtab[i + 1, 1]
+    return pz - zr
 
 
 @njit(cache=True)
@@ -33,8 +102,8 @@ def _zero_between(k, ya, ga, yb, gb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg
         yc = (ya * gb - yb * ga) / (gb - ga)
         if abs(yb - ya) < 1e-9:
             break
-        gc = _gap_at(k, yc, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
-                     b1z, b2y, b2z, q)
+        gc = _gap(k, yc, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                  b1z, b2y, b2z, q)
         if gc == 0.0:
             break
         if (gc > 0.0) == (gb > 0.0):
@@ -53,6 +122,73 @@ def _zero_between(k, ya, ga, yb, gb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg
 
 
 @njit(cache=True)
+def _zero_pair(k, ya1, ga1, yb1, gb1, ya2, ga2, yb2, gb2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy,
+               cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """:func:`_zero_between` on two brackets at once (the two ends of a region): each search
+    takes exactly the steps it takes alone, step by step together, so the processor overlaps
+    the two gap evaluations of a step (a search alone waits on one after the other).
+    Returns (zero of bracket 1, zero of bracket 2)."""
+    side1 = 0
+    side2 = 0
+    yc1 = ya1
+    yc2 = ya2
+    run1 = True
+    run2 = True
+    for it in range(40):
+        if run1:
+            yc1 = (ya1 * gb1 - yb1 * ga1) / (gb1 - ga1)
+            if abs(yb1 - ya1) < 1e-9:
+                run1 = False
+        if run2:
+            yc2 = (ya2 * gb2 - yb2 * ga2) / (gb2 - ga2)
+            if abs(yb2 - ya2) < 1e-9:
+                run2 = False
+        if not (run1 or run2):
+            break
+        gc1 = 0.0
+        gc2 = 0.0
+        if run1:
+            gc1 = _gap(k, yc1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                       b1z, b2y, b2z, q)
+        if run2:
+            gc2 = _gap(k, yc2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                       b1z, b2y, b2z, q)
+        if run1:
+            if gc1 == 0.0:
+                run1 = False
+            else:
+                if (gc1 > 0.0) == (gb1 > 0.0):
+                    yb1, gb1 = yc1, gc1
+                    if side1 == -1:
+                        ga1 *= 0.5
+                    side1 = -1
+                else:
+                    ya1, ga1 = yc1, gc1
+                    if side1 == 1:
+                        gb1 *= 0.5
+                    side1 = 1
+                if abs(gc1) < 1e-12:
+                    run1 = False
+        if run2:
+            if gc2 == 0.0:
+                run2 = False
+            else:
+                if (gc2 > 0.0) == (gb2 > 0.0):
+                    yb2, gb2 = yc2, gc2
+                    if side2 == -1:
+                        ga2 *= 0.5
+                    side2 = -1
+                else:
+                    ya2, ga2 = yc2, gc2
+                    if side2 == 1:
+                        gb2 *= 0.5
+                    side2 = 1
+                if abs(gc2) < 1e-12:
+                    run2 = False
+    return yc1, yc2
+
+
+@njit(cache=True)
 def _ridge_between(k, ya, yb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
                    ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
     """Largest vertical gap on [ya, yb] (the ridge between two minima), by golden-section
@@ -62,8 +198,8 @@ def _ridge_between(k, ya, yb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, c
     gbest = -1e9
     for i in range(nscan + 1):
         yi = ya + (yb - ya) * i / nscan
-        gi = _gap_at(k, yi, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
-                     b1z, b2y, b2z, q)
+        gi = _gap(k, yi, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                  b1z, b2y, b2z, q)
         if gi > gbest:
             gbest = gi
             best = yi
@@ -73,23 +209,59 @@ def _ridge_between(k, ya, yb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, c
     gr = 0.6180339887498949
     x1 = hi - gr * (hi - lo)
     x2 = lo + gr * (hi - lo)
-    f1 = _gap_at(k, x1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z,
-                 b2y, b2z, q)
-    f2 = _gap_at(k, x2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z,
-                 b2y, b2z, q)
-    for it in range(30):
+    f1 = _gap(k, x1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z,
+              b2y, b2z, q)
+    f2 = _gap(k, x2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z,
+              b2y, b2z, q)
+    # golden-section steps, two at a time: after a step the bracket of the next one is known up
+    # to the comparison that waits for the new value, so the new point and both candidates of
+    # the next step are evaluated together (the processor overlaps the three evaluations) and
+    # the next step then takes the candidate its comparison picks (the same points,
+    # comparisons and results as one step at a time)
+    it = 0
+    while it < 30:
         if hi - lo < 1e-8:
             break
         if f1 > f2:
             hi, x2, f2 = x2, x1, f1
             x1 = hi - gr * (hi - lo)
-            f1 = _gap_at(k, x1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
-                         b1z, b2y, b2z, q)
+            slot = 1
+            p = x1
         else:
             lo, x1, f1 = x1, x2, f2
             x2 = lo + gr * (hi - lo)
-            f2 = _gap_at(k, x2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
-                         b1z, b2y, b2z, q)
+            slot = 2
+            p = x2
+        it += 1
+        if it >= 30 or hi - lo < 1e-8:  # no further step: the new point only
+            fp = _gap(k, p, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                      b1z, b2y, b2z, q)
+            if slot == 1:
+                f1 = fp
+            else:
+                f2 = fp
+            break
+        xa = x2 - gr * (x2 - lo)  # the next step's new x1 if f1 > f2
+        xb = x1 + gr * (hi - x1)  # its new x2 otherwise
+        fp = _gap(k, p, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                  b1z, b2y, b2z, q)
+        fa = _gap(k, xa, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                  b1z, b2y, b2z, q)
+        fb = _gap(k, xb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
+                  b1z, b2y, b2z, q)
+        if slot == 1:
+            f1 = fp
+        else:
+            f2 = fp
+        if f1 > f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = xa
+            f1 = fa
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = xb
+            f2 = fb
+        it += 1
     if f1 > f2:
         return x1, f1
     return x2, f2
@@ -101,7 +273,10 @@ def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, 
     """One end of slot c's region in direction dirn (-1: towards smaller y_w).
 
     Returns (y_w of the limit, vertical gap there, neighbour slot across a ridge or -1,
-    ST_EDGE when the scanned range ended first)."""
+    ST_EDGE when the scanned range ended first, zero, ya, ga, yb, gb): with ``zero`` True the
+    limit is the zero of the gap in the bracket (ya, ga), (yb, gb), for the caller to find
+    (:func:`_zero_between`, or :func:`_zero_pair` for both ends at once); y and the gap are
+    then 0.0."""
     yc = out[k, c, L.Y_W]
     gc = out[k, c, L.GAP_V]
     ylo_tab = wy0
@@ -139,35 +314,31 @@ def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, 
             known = False
             j += step
             continue
-        gj = _gap_at(k, yj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
-                     b1x, b1y, b1z, b2y, b2z, q)
+        gj = _gap(k, yj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
+                  b1x, b1y, b1z, b2y, b2z, q)
         if gj >= 0.0:
             if not known:
-                gprev = _gap_at(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
-                                b1x, b1y, b1z, b2y, b2z, q)
-            yz = _zero_between(k, yprev, gprev, yj, gj, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy,
-                               cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
-            return yz, 0.0, -1, 0
+                gprev = _gap(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
+                             b1x, b1y, b1z, b2y, b2z, q)
+            return 0.0, 0.0, -1, 0, True, yprev, gprev, yj, gj
         if outside:  # still penetrating beyond the rail table: the region runs off the rail
-            return yj, gj, -1, L.ST_EDGE
+            return yj, gj, -1, L.ST_EDGE, False, 0.0, 0.0, 0.0, 0.0
         yprev = yj
         gprev = gj
         known = True
         j += step
     if not known:
-        gprev = _gap_at(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
-                        b1x, b1y, b1z, b2y, b2z, q)
+        gprev = _gap(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
+                     b1x, b1y, b1z, b2y, b2z, q)
     if nb >= 0 and abs(ynb - yc) < 1e8:
         a_, b_ = (ynb, yc) if dirn < 0.0 else (yc, ynb)
         yr, gr = _ridge_between(k, a_, b_, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
                                 ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
         if gr >= 0.0:  # the coarse samples missed a positive ridge: the zero before it
-            yz = _zero_between(k, yc, gc, yr, gr, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
-                               ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
-            return yz, 0.0, -1, 0
-        return yr, gr, nb, 0
+            return 0.0, 0.0, -1, 0, True, yc, gc, yr, gr
+        return yr, gr, nb, 0, False, 0.0, 0.0, 0.0, 0.0
     # end of the scanned range with the gap still negative
-    return min(max(yprev, ylo_tab), yhi_tab), gprev, -1, L.ST_EDGE
+    return min(max(yprev, ylo_tab), yhi_tab), gprev, -1, L.ST_EDGE, False, 0.0, 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
@@ -193,15 +364,23 @@ def regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt,
     if ns < 3:
         ns = 3
     for c in range(L.MAXC):
-        o = out[k, c]
-        if o[L.ACTIVE] == 0.0:
+        if out[k, c, L.ACTIVE] == 0.0:
             continue
-        ylo_, rlo, nblo, e1 = _region_limit(k, c, -1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw,
-                                            rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
-                                            b1z, b2y, b2z, q)
-        yhi_, rhi, nbhi, e2 = _region_limit(k, c, 1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw,
-                                            rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az, b1x, b1y,
-                                            b1z, b2y, b2z, q)
+        ylo_, rlo, nblo, e1, z1, a1, ga1, b1_, gb1 = _region_limit(
+            k, c, -1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, rt, ry0, rdy, rn, r0, dtc, hg, cy,
+            cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+        yhi_, rhi, nbhi, e2, z2, a2, ga2, b2_, gb2 = _region_limit(
+            k, c, 1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, rt, ry0, rdy, rn, r0, dtc, hg, cy,
+            cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+        if z1 and z2:
+            ylo_, yhi_ = _zero_pair(k, a1, ga1, b1_, gb1, a2, ga2, b2_, gb2, wt, wy0, wdy, rt, ry0, rdy, rn, r0,
+                                    dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+        elif z1:
+            ylo_ = _zero_between(k, a1, ga1, b1_, gb1, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                                 ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+        elif z2:
+            yhi_ = _zero_between(k, a2, ga2, b2_, gb2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                                 ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
         st |= e1 | e2
         # samples
         R = reg[k, c]
@@ -215,32 +394,109 @@ def regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt,
         R[0, L.RH_DREF] = 0.0
         dmax = 0.0
         imax = 1
+        # the samples in four passes (wheel table position, wheel point, rail table position,
+        # rail point), the same arithmetic as table_eval and a single loop: each pass has a short
+        # dependency chain per sample, so the processor overlaps many samples. Until the last
+        # pass, RG_GAP and RG_KRY hold a sample's table cell and fraction, RG_KWX and RG_KWY
+        # the wheel slope and second derivative.
+        nwt = wt.shape[0]
         for i in range(ns):
+            row = i + 1
             yw = ylo_ + (yhi_ - ylo_) * i / (ns - 1)
-            F, dF, d2F, sw = table_eval(wt, wy0, wdy, yw)
+            t = (yw - wy0) / wdy
+            it = int(np.floor(t))
+            if it < 0:
+                it = 0
+            elif it > nwt - 2:
+                it = nwt - 2
+            R[row, L.RG_YW] = yw
+            R[row, L.RG_GAP] = it
+            R[row, L.RG_KRY] = t - it
+        for i in range(ns):
+            row = i + 1
+            yw = R[row, L.RG_YW]
+            it = int(R[row, L.RG_GAP])
+            u = R[row, L.RG_KRY]
+            # F, dF, d2F, sw = table_eval(wt, wy0, wdy, yw), written out
+            if u < 0.0 or u > 1.0:
+                j = 0 if u < 0.0 else nwt - 1
+                yj = wy0 + wdy * j
+                F = wt[j, 0] + wt[j, 1] * (yw - yj)
+                dF = wt[j, 1]
+                d2F = 0.0
+                sw = wt[j, 3] + np.sqrt(1.0 + wt[j, 1] ** 2) * (yw - yj)
+            else:
+                u2 = u * u
+                u3 = u2 * u
+                h00 = 2 * u3 - 3 * u2 + 1
+                h10 = u3 - 2 * u2 + u
+                h01 = -2 * u3 + 3 * u2
+                h11 = u3 - u2
+                F = h00 * wt[it, 0] + h10 * wdy * wt[it, 1] + h01 * wt[it + 1, 0] + h11 * wdy * wt[it + 1, 1]
+                dF = h00 * wt[it, 1] + h10 * wdy * wt[it, 2] + h01 * wt[it + 1, 1] + h11 * wdy * wt[it + 1, 2]
+                d2F = (1 - u) * wt[it, 2] + u * wt[it + 1, 2]
+                sw = (1 - u) * wt[it, 3] + u * wt[it + 1, 3]
             px, py, pz, r = _trace_point(sig, yw, F, dF, r0, dtc, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y,
                                          b2z, q)
-            eta = sig * py - hg
-            zr, dzr, d2zr, sr_ = table_eval(rt, ry0, rdy, eta)
+            R[row, L.RG_WX] = px
+            R[row, L.RG_WY] = py
+            R[row, L.RG_WZ] = pz
+            R[row, L.RG_SW] = sw
+            R[row, L.RG_R] = r
+            R[row, L.RG_WYC] = py - cy
+            R[row, L.RG_WZC] = pz - cz
+            R[row, L.RG_KWX] = dF
+            R[row, L.RG_KWY] = d2F
+        nrt = rt.shape[0]
+        for i in range(ns):
+            row = i + 1
+            eta = sig * R[row, L.RG_WY] - hg
+            t = (eta - ry0) / rdy
+            it = int(np.floor(t))
+            if it < 0:
+                it = 0
+            elif it > nrt - 2:
+                it = nrt - 2
+            R[row, L.RG_GAP] = it
+            R[row, L.RG_KRY] = t - it
+        for i in range(ns):
+            row = i + 1
+            pz = R[row, L.RG_WZ]
+            r = R[row, L.RG_R]
+            dF = R[row, L.RG_KWX]
+            d2F = R[row, L.RG_KWY]
+            it = int(R[row, L.RG_GAP])
+            u = R[row, L.RG_KRY]
+            # zr, dzr, d2zr, sr_ = table_eval(rt, ry0, rdy, eta), written out
+            if u < 0.0 or u > 1.0:
+                eta = sig * R[row, L.RG_WY] - hg
+                j = 0 if u < 0.0 else nrt - 1
+                yj = ry0 + rdy * j
+                zr = rt[j, 0] + rt[j, 1] * (eta - yj)
+                dzr = rt[j, 1]
+                d2zr = 0.0
+                sr_ = rt[j, 3] + np.sqrt(1.0 + rt[j, 1] ** 2) * (eta - yj)
+            else:
+                u2 = u * u
+                u3 = u2 * u
+                h00 = 2 * u3 - 3 * u2 + 1
+                h10 = u3 - 2 * u2 + u
+                h01 = -2 * u3 + 3 * u2
+                h11 = u3 - u2
+                zr = h00 * rt[it, 0] + h10 * rdy * rt[it, 1] + h01 * rt[it + 1, 0] + h11 * rdy * rt[it + 1, 1]
+                dzr = h00 * rt[it, 1] + h10 * rdy * rt[it, 2] + h01 * rt[it + 1, 1] + h11 * rdy * rt[it + 1, 2]
+                d2zr = (1 - u) * rt[it, 2] + u * rt[it + 1, 2]
+                sr_ = (1 - u) * rt[it, 3] + u * rt[it + 1, 3]
             cg = 1.0 / np.sqrt(1.0 + dzr * dzr)
-            S = R[i + 1]
-            S[L.RG_YW] = yw
-            S[L.RG_WX] = px
-            S[L.RG_WY] = py
-            S[L.RG_WZ] = pz
-            S[L.RG_RZ] = zr
-            S[L.RG_RSL] = sig * dzr
-            S[L.RG_GAP] = pz - zr
-            S[L.RG_SW] = sw
-            S[L.RG_SR] = sr_
+            R[row, L.RG_RZ] = zr
+            R[row, L.RG_RSL] = sig * dzr
+            R[row, L.RG_GAP] = pz - zr
+            R[row, L.RG_SR] = sr_
             q1 = 1.0 + dF * dF
             sq1 = np.sqrt(q1)
-            S[L.RG_KWX] = 1.0 / (r * sq1)
-            S[L.RG_KWY] = -d2F / (q1 * sq1)
-            S[L.RG_KRY] = -d2zr * cg * cg * cg
-            S[L.RG_R] = r
-            S[L.RG_WYC] = py - cy
-            S[L.RG_WZC] = pz - cz
+            R[row, L.RG_KWX] = 1.0 / (r * sq1)
+            R[row, L.RG_KWY] = -d2F / (q1 * sq1)
+            R[row, L.RG_KRY] = -d2zr * cg * cg * cg
             if zr - pz > dmax:
                 dmax = zr - pz
                 imax = i + 1

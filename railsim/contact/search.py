@@ -36,8 +36,9 @@ import numpy as np
 from numba import njit
 
 from railsim.contact import layout as L
+from railsim.contact.region import _gap as _gap_at  # trace._gap_at with its table lookups written out
 from railsim.contact.region import regions as _regions
-from railsim.contact.trace import _gap_at, _rail_lin, _trace_point
+from railsim.contact.trace import _rail_lin, _trace_point
 from railsim.profiles.profile import table_eval
 
 # geometry parameter vector gp (see WheelsetGeometry): every scalar the search needs, so a
@@ -231,29 +232,64 @@ def search_wheelset(pose, wtab, rtab, params, out, reg, nsamp, work):
             i_lo -= i_lo % stride
         ncoarse = 0
         i0 = i_lo // stride
-        for i in range(i_lo, i_hi + 1, stride):
-            yw = wy0k + wdyk * i
-            px, py, pz, r = _trace_point(sig, yw, wt[i, 0], wt[i, 1], r0, dtc, y, z, ax, ay, az,
-                                         b1x, b1y, b1z, b2y, b2z, q)
-            zr, inside = _rail_lin(rt, ry0k, rdyk, rnk, sig * py - hg)
-            work[ncoarse] = pz - zr if inside else 1e9
-            ncoarse += 1
+        nscan = len(range(i_lo, i_hi + 1, stride))
+        if 3 * nscan <= work.shape[0]:
+            # two passes (trace points, then the rail below them), the same arithmetic as one:
+            # short dependency chains, so the processor overlaps the samples. The trace points'
+            # eta and z wait in work[nscan:3 nscan], above the scan.
+            for i in range(i_lo, i_hi + 1, stride):
+                yw = wy0k + wdyk * i
+                px, py, pz, r = _trace_point(sig, yw, wt[i, 0], wt[i, 1], r0, dtc, y, z, ax, ay, az,
+                                             b1x, b1y, b1z, b2y, b2z, q)
+                work[nscan + ncoarse] = sig * py - hg
+                work[2 * nscan + ncoarse] = pz
+                ncoarse += 1
+            for j in range(ncoarse):
+                zr, inside = _rail_lin(rt, ry0k, rdyk, rnk, work[nscan + j])
+                work[j] = work[2 * nscan + j] - zr if inside else 1e9
+        else:
+            for i in range(i_lo, i_hi + 1, stride):
+                yw = wy0k + wdyk * i
+                px, py, pz, r = _trace_point(sig, yw, wt[i, 0], wt[i, 1], r0, dtc, y, z, ax, ay, az,
+                                             b1x, b1y, b1z, b2y, b2z, q)
+                zr, inside = _rail_lin(rt, ry0k, rdyk, rnk, sig * py - hg)
+                work[ncoarse] = pz - zr if inside else 1e9
+                ncoarse += 1
         # local minima, deepest first, separated by a ridge of at least `prom`; beyond the
         # deepest, minima whose coarse gap is below `gthresh` are refined too (the coarse
         # samples overestimate a sharp minimum by a few micrometres)
         gthresh = 2e-5
         nfound = 0
-        for rep in range(L.MAXC):
-            best = -1
-            gbest = 1e9
+        # the local minima of the scan, in order (the tests that do not change between the
+        # passes below; the list waits in work above the scan when it fits)
+        listed = 2 * ncoarse <= work.shape[0]
+        ncand = 0
+        if listed:
             for j in range(ncoarse):
                 gj = work[j]
                 if gj >= 1e8:
                     continue
                 left_ok = j == 0 or work[j - 1] >= gj
                 right_ok = j == ncoarse - 1 or work[j + 1] > gj
-                if not (left_ok and right_ok):
-                    continue
+                if left_ok and right_ok:
+                    work[ncoarse + ncand] = j
+                    ncand += 1
+        for rep in range(L.MAXC):
+            best = -1
+            gbest = 1e9
+            for jj in range(ncand if listed else ncoarse):
+                if listed:
+                    j = int(work[ncoarse + jj])
+                    gj = work[j]
+                else:
+                    j = jj
+                    gj = work[j]
+                    if gj >= 1e8:
+                        continue
+                    left_ok = j == 0 or work[j - 1] >= gj
+                    right_ok = j == ncoarse - 1 or work[j + 1] > gj
+                    if not (left_ok and right_ok):
+                        continue
                 if gj >= gbest:
                     continue
                 if nfound > 0 and gj >= gthresh:
@@ -305,43 +341,42 @@ def search_wheelset(pose, wtab, rtab, params, out, reg, nsamp, work):
                     or eta >= ry0k + rdyk * (rnk - 2))
             if edge:
                 status |= L.ST_EDGE
-            o = out[k, c]
-            o[L.ACTIVE] = 1.0 if gapn < 0.0 else 0.0
+            out[k, c, L.ACTIVE] = 1.0 if gapn < 0.0 else 0.0
             if gapn < 0.0:
                 any_active = True
-            o[L.Y_W] = yc
+            out[k, c, L.Y_W] = yc
             beta = params[P_RAIL_BETA + k]
             yrot = eta + params[P_RAIL_YG + k]
             zrot = zr + params[P_RAIL_ZTOP + k]
-            o[L.Y_R] = np.cos(beta) * yrot + np.sin(beta) * zrot
-            o[L.S_W] = sw
-            o[L.S_R] = sr_
-            o[L.X] = px
-            o[L.Y] = sig * (hg + eta)
-            o[L.Z] = zr
-            o[L.GAMMA] = gamma
-            o[L.R_ROLL] = r
-            o[L.KWX] = 1.0 / (r * np.sqrt(1.0 + dF * dF))
-            o[L.KWY] = -d2F / (1.0 + dF * dF) ** 1.5
-            o[L.KRX] = 0.0
-            o[L.KRY] = -d2zr * cg * cg * cg
-            o[L.GAP] = gapn
-            o[L.DELTA] = -gapn if gapn < 0.0 else 0.0
+            out[k, c, L.Y_R] = np.cos(beta) * yrot + np.sin(beta) * zrot
+            out[k, c, L.S_W] = sw
+            out[k, c, L.S_R] = sr_
+            out[k, c, L.X] = px
+            out[k, c, L.Y] = sig * (hg + eta)
+            out[k, c, L.Z] = zr
+            out[k, c, L.GAMMA] = gamma
+            out[k, c, L.R_ROLL] = r
+            out[k, c, L.KWX] = 1.0 / (r * np.sqrt(1.0 + dF * dF))
+            out[k, c, L.KWY] = -d2F / (1.0 + dF * dF) ** 1.5
+            out[k, c, L.KRX] = 0.0
+            out[k, c, L.KRY] = -d2zr * cg * cg * cg
+            out[k, c, L.GAP] = gapn
+            out[k, c, L.DELTA] = -gapn if gapn < 0.0 else 0.0
             # normal rail -> wheel: (-dzeta/deta, 1) in (eta, z); eta = sig*y - hg
-            o[L.NX] = 0.0
-            o[L.NY] = -sig * dzr * cg
-            o[L.NZ] = cg
-            o[L.T1X] = 1.0
-            o[L.T1Y] = 0.0
-            o[L.T1Z] = 0.0
+            out[k, c, L.NX] = 0.0
+            out[k, c, L.NY] = -sig * dzr * cg
+            out[k, c, L.NZ] = cg
+            out[k, c, L.T1X] = 1.0
+            out[k, c, L.T1Y] = 0.0
+            out[k, c, L.T1Z] = 0.0
             # t2 = n x t1 = (0, n_z, -n_y)
-            o[L.T2X] = 0.0
-            o[L.T2Y] = o[L.NZ]
-            o[L.T2Z] = -o[L.NY]
-            o[L.RX] = px
-            o[L.RY] = py - y
-            o[L.RZ] = pz - z
-            o[L.GAP_V] = gv
+            out[k, c, L.T2X] = 0.0
+            out[k, c, L.T2Y] = out[k, c, L.NZ]
+            out[k, c, L.T2Z] = -out[k, c, L.NY]
+            out[k, c, L.RX] = px
+            out[k, c, L.RY] = py - y
+            out[k, c, L.RZ] = pz - z
+            out[k, c, L.GAP_V] = gv
         # order the slots by refined gap (slot 0 = deepest point); extra slots that do not
         # penetrate are cleared
         for c1 in range(1, nfound):

@@ -378,6 +378,129 @@ def sun_forces(n, u, w, xl, delta, E, nu, tab, f_out, p0_out):
 
 
 @njit(cache=True)
+def sun_forces_flat(n, A, ou, ow, oxl, od, of, op, osc, E, nu, tab):
+    """:func:`sun_forces` on arrays stored in one buffer, with the per-strip terms of the
+    influence sums computed once.
+
+    The strips' u, w, xl and delta are ``A[ou + j]``, ``A[ow + j]``, ``A[oxl + j]``,
+    ``A[od + j]`` (j < n); f_i and the peak pressures go to ``A[of + i]`` and ``A[op + i]``;
+    ``A[osc:osc + 4 n]`` is scratch. Returns the sum of f_i, as :func:`sun_forces`.
+
+    The same arithmetic as :func:`sun_forces`, so the same results to the last bit: each
+    strip's left edge ``u_j - w_j/2``, ``1/xl_j`` and ``xl_j^2`` are evaluated once instead of
+    once per evaluation point, the empty strips (``xl <= 0``) are dropped from the sums
+    (their order kept), and the sum over the strips reads the table only; a point that needs
+    the limits outside the table (t < 2^-20 or t >= 2^20, rare) is summed again as
+    :func:`influence` does. One buffer and offsets rather than array views: the views'
+    reference counting would cost more than the small loops here.
+    """
+    if n < 0 or A.shape[0] < max(ou, ow, oxl, od, of, op) + n or A.shape[0] < osc + 4 * n:
+        raise ValueError("sun_forces_flat: the buffer is shorter than the arrays")
+    shift = 52 - int(tab[0, 0])
+    base = int(tab[0, 1])
+    ncell = int(tab[0, 2])
+    mask = (1 << shift) - 1
+    scale = 1.0 / (1 << shift)
+    ginf = tab[0, 3]
+    # packed strip terms (left edge, width, 1/xl, xl^2) of the non-empty strips, in order
+    m = 0
+    for j in range(n):
+        L = A[oxl + j]
+        if L <= 0.0:
+            continue
+        q = osc + 4 * m
+        A[q] = A[ou + j] - 0.5 * A[ow + j]
+        A[q + 1] = A[ow + j]
+        A[q + 2] = 1.0 / L
+        A[q + 3] = L * L
+        m += 1
+    k = math.pi * E / (2.0 * (1.0 - nu * nu))
+    tf = tab.reshape(tab.size)  # row r of the table at 4 r
+    uncell = np.uint64(ncell)
+    zero = np.uint64(0)
+    one = np.uint64(1)
+    two = np.uint64(2)
+    three = np.uint64(3)
+    four = np.uint64(4)
+    total = 0.0
+    for i in range(n):
+        A[of + i] = 0.0
+        A[op + i] = 0.0
+        L = A[oxl + i]
+        d = A[od + i]
+        if L <= 0.0 or d <= 0.0:
+            continue
+        u0 = A[ou + i]
+        I = 0.0
+        inside = True
+        # unsigned indices: no negative-index wraparound code in the loop
+        q = np.uint64(osc)
+        for j in range(m):
+            c1 = A[q] - u0
+            c2 = c1 + A[q + one]
+            iL = A[q + two]
+            # h is odd: a strip right of u0 (c1 >= 0) adds l2 (h(c2/xl) - h(c1/xl)), one left of
+            # it (c2 < 0) l2 (h(|c1|/xl) - h(|c2|/xl)) and the strip around it
+            # l2 (h(c2/xl) + h(|c1|/xl)): the same floating-point values as the sign flips of
+            # influence() (-a - -b is b - a exactly); -0.0 and NaN fall outside the table
+            if c1 >= 0.0:
+                t1 = c1 * iL
+                t2 = c2 * iL
+            elif c2 < 0.0:
+                t1 = -c1 * iL
+                t2 = -c2 * iL
+            else:
+                t1 = -c1 * iL
+                t2 = c2 * iL
+            b1 = _f64_bits(t1)
+            b2 = _f64_bits(t2)
+            k1 = np.uint64((b1 >> shift) - base)  # below the table (or negative): a huge value
+            k2 = np.uint64((b2 >> shift) - base)
+            if k1 >= uncell or k2 >= uncell:
+                inside = False
+                k1 = zero
+                k2 = zero
+            s1 = (b1 & mask) * scale
+            s2 = (b2 & mask) * scale
+            k1 = four * (k1 + one)
+            k2 = four * (k2 + one)
+            h1 = tf[k1] + s1 * (tf[k1 + one] + s1 * (tf[k1 + two] + s1 * tf[k1 + three]))
+            h2 = tf[k2] + s2 * (tf[k2 + one] + s2 * (tf[k2 + two] + s2 * tf[k2 + three]))
+            if c1 >= 0.0:
+                I += A[q + three] * (h2 - h1)
+            elif c2 < 0.0:
+                I += A[q + three] * (h1 - h2)
+            else:
+                I += A[q + three] * (h2 + h1)
+            q += four
+        if not inside:
+            # influence(u0, ...) term by term
+            I = 0.0
+            for j in range(n):
+                Lj = A[oxl + j]
+                if Lj <= 0.0:
+                    continue
+                iL = 1.0 / Lj
+                c1 = A[ou + j] - 0.5 * A[ow + j] - u0
+                c2 = c1 + A[ow + j]
+                h1 = _h_cell(abs(c1) * iL, shift, base, ncell, mask, scale, ginf, tab)
+                h2 = _h_cell(abs(c2) * iL, shift, base, ncell, mask, scale, ginf, tab)
+                if c1 < 0.0:
+                    h1 = -h1
+                if c2 < 0.0:
+                    h2 = -h2
+                I += Lj * Lj * (h2 - h1)
+        if I <= 0.0:
+            continue
+        P = k * d / I
+        A[op + i] = P * L
+        f = P * _HALF_PI * L * L * A[ow + i]
+        A[of + i] = f
+        total += f
+    return total
+
+
+@njit(cache=True)
 def kp_force(n, u, w, xl, u0, delta0, E, nu, tab):
     """Kik-Piotrowski normal force of a strip patch.
 
