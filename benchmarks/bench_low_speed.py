@@ -1,6 +1,6 @@
 """Low-speed benchmark (issue 10 section 3): RK44 against the implicit method, in the same run.
 
-Run:  python benchmarks/bench_low_speed.py [--speeds 10 60] [--distance M] [--scenario FILE ...]
+Run:  python benchmarks/bench_low_speed.py [--speeds 10 60] [--distance M] [--scenario FILE ...] [--set PATH=VALUE]
 
 The Manchester wagon on the seed-001 track (default: R = 450 m, the whole track) with Hertz +
 FASTSIM 10x10, output 200 Hz to MCAP, once with ``solver.method: RK44`` (its automatic,
@@ -44,6 +44,8 @@ def main(argv=None):
     ap.add_argument("--speeds", type=float, nargs="+", default=[10.0, 60.0], help="km/h")
     ap.add_argument("--distance", type=float, default=None, help="run distance [m] (default: the whole track)")
     ap.add_argument("--scenario", nargs="+", default=["seed001_R450.yaml"], help="scenario files in scenarios/")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="PATH=VALUE",
+                    help="override for every run, e.g. vehicle.wheelsets.*.nominal_radius=0.33 (repeatable)")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as d:
         scen0 = ROOT / "scenarios" / args.scenario[0]
@@ -53,14 +55,15 @@ def main(argv=None):
               f"{'x RK44':>7s} {'lat dev %':>9s} {'aoa dev %':>9s}  notes")
         for scen in args.scenario:
             for v in args.speeds:
-                sets = [f"speed.value={v:g}"] + ([f"distance={args.distance:g}"] if args.distance else [])
+                sets = [f"speed.value={v:g}"] + ([f"distance={args.distance:g}"] if args.distance else []) + args.sets
                 rows = {}
                 for method in ("RK44", "implicit"):
                     out = Path(d) / f"{method}.mcap"
                     s = run_scenario(ROOT / "scenarios" / scen, out, sets + [f"solver.method={method}"])
                     rows[method] = (s, read_run(out))
                 auto = run_scenario(ROOT / "scenarios" / scen, Path(d) / "auto.mcap",
-                                    [f"speed.value={v:g}", "distance=0.3", "solver.method=auto"])["solver_method"]
+                                    [f"speed.value={v:g}", "distance=0.3", "solver.method=auto"] + args.sets
+                                    )["solver_method"]
                 ref_s, ref = rows["RK44"]
                 for method, (s, run) in rows.items():
                     calls = s["rhs_calls"] + s.get("contact_jacobian_kernel_calls", 0)
