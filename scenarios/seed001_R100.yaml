@@ -16,5 +16,5 @@ contact:
   tangential_model: fastsim
   friction: 0.3
   fastsim: {nx: 10, ny: 10}
-solver: {method: auto, step: auto}   # implicit where RK44 would need steps below 0.25 ms (low speed), else RK44
+solver: {method: auto, step: auto}   # implicit where RK44 would need steps below 0.3 ms (low speed), else RK44
 output: {rate_hz: 200.0}

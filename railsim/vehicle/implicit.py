@@ -56,8 +56,11 @@ FD_POS = 1e-7
 FD_ROT = 1e-7
 FD_VEL = 1e-5
 FD_OMG = 1e-5
-#: ``solver.method: auto`` integrates implicitly when RK44 would need steps below this [s]
-AUTO_IMPLICIT_BELOW = 2.5e-4
+#: ``solver.method: auto`` integrates implicitly when RK44 would need steps below this [s].
+#: Measured with ``benchmarks/bench_low_speed.py`` on the whole seed-001 track at 10 km/h with
+#: d0 = 660 mm (RK44 step 0.262 ms): the implicit method took 1/1.85 (R = 450 m) and 1/3.22
+#: (R = 100 m) of RK44's wall time, within 0.77 % and 0.05 %; at 60 km/h (0.5 ms) it gains nothing.
+AUTO_IMPLICIT_BELOW = 3e-4
 
 
 class ContactJacobian:

@@ -102,7 +102,7 @@ def test_implicit_matches_rk44_through_contact_events(tmp_path):
 
 
 def test_auto_method_is_implicit_at_low_speed_only(tmp_path):
-    """``solver.method: auto``: implicit where creep damping limits RK44 below 0.25 ms (10 km/h),
+    """``solver.method: auto``: implicit where creep damping limits RK44 below 0.3 ms (10 km/h),
     RK44 at 60 km/h."""
     methods = {}
     for v in (10, 60):
@@ -111,7 +111,7 @@ def test_auto_method_is_implicit_at_low_speed_only(tmp_path):
         assert s["stop_reason"] == "completed"
         methods[v] = s["solver_method"]
     assert methods == {10: "implicit", 60: "RK44"}
-    assert Solver().method == "RK44" and AUTO_IMPLICIT_BELOW == 2.5e-4
+    assert Solver().method == "RK44" and AUTO_IMPLICIT_BELOW == 3e-4
 
 
 @pytest.mark.slow
