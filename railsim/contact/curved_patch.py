@@ -124,8 +124,9 @@ _AD = _AXL + _NW
 _AF = _AD + _NW
 _AP = _AF + _NW
 _SW = _AP + _NW  #: scratch of the strip integrals and of _grid_penetrations (4 NW >= 6 Q)
+_MO = _SW + 4 * _NW  #: :func:`_monotone` of each slot's region (MAXC), kept for step 9
 #: floats of ``work`` curved_patch_wheel uses
-WORK_SIZE = _SW + 4 * _NW
+WORK_SIZE = _MO + L.MAXC
 
 
 @njit(cache=True)
@@ -575,6 +576,7 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
         wyc = R[1, L.RG_WYC]
         wzc = R[1, L.RG_WZC]
         mono = _monotone(R, n)
+        w[_MO + c] = mono
         dmax, imax = _grid_penetrations(R, n, ns, wyc, wzc, mono, w)
         if dmax <= 0.0:
             out[k, c, L.FN] = 0.0
@@ -699,4 +701,5 @@ def curved_patch_wheel(k, out, reg, strips, E, nu, eps, nstrip, p_min, cy, cz, s
             j += 1
         R = reg[k, c]
         nr = int(R[0, L.RH_N])
-        _finish_patch(out, k, c, strips, r0, cnt, fy, fz, cy, cz, R, nr, _monotone(R, nr))
+        # a slot with strips went through step 4, which stored its region's _monotone
+        _finish_patch(out, k, c, strips, r0, cnt, fy, fz, cy, cz, R, nr, int(w[_MO + c]))

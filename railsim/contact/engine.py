@@ -200,7 +200,15 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, ctab, out, reg, str
             fy = 0.0
             mz = 0.0
             if N > 0.0 and a > 0.0 and b > 0.0:
-                c11, c22, c23, c33 = kalker_coeffs(a, b, nu, kcoef)
+                # the table on a strip patch takes the coefficients of its own mean semi-axis
+                # (below): the ellipse's are not needed then
+                bt = b
+                shp = 0.0
+                if tcode == L.T_TABLE and ns > 0:
+                    bt, shp = _strip_shape(k, c, o, strips, ns, sg)
+                    if bt <= 0.0:
+                        bt = b
+                c11, c22, c23, c33 = kalker_coeffs(a, bt if tcode == L.T_TABLE else b, nu, kcoef)
                 # the creep models assume the patch's leading edge at +a along t1: running
                 # backwards (V < 0) they are applied in the contact frame turned by pi about n
                 # (t1, t2 -> -t1, -t2) and their forces turned back
@@ -215,13 +223,6 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, ctab, out, reg, str
                     fx, fy, mz = fastsim(a, b, G, c11, c22, c23, mu, N, xm, em, phi,
                                          int(mp[t0]), int(mp[t0 + 1]), mp[t0 + 2] > 0.5)
                 elif tcode == L.T_TABLE:
-                    bt = b
-                    shp = 0.0
-                    if ns > 0:
-                        bt, shp = _strip_shape(k, c, o, strips, ns, sg)
-                        if bt <= 0.0:
-                            bt = b
-                        c11, c22, c23, c33 = kalker_coeffs(a, bt, nu, kcoef)
                     fx, fy, mz = table_creep(ctab, a, bt, G, c11, c22, c23, mu, N, xm, em, phi, shp)
                 else:
                     fx, fy, mz = polach(a, b, G, c11, c22, c23, mu, N, xm, em, phi, V,
