@@ -1,6 +1,6 @@
 """Replay benchmark: seconds to turn a 60 s run written at 1 kHz into a Rerun ``.rrd``.
 
-Run:  python benchmarks/bench_replay.py [--seconds 60] [--rate 1000] [--keep DIR]
+Run:  python benchmarks/bench_replay.py [--seconds 60] [--rate 1000] [--keep DIR] [--readers]
 
 Writes a synthetic run with :class:`railsim.results.RunWriter` (the Manchester
 wagon's 7 bodies and 4 wheelsets running at 30 m/s over a 1.9 km track with a
@@ -8,7 +8,10 @@ transition and an R = 1200 m curve; lateral and yaw oscillation of every body,
 spinning wheelsets, one or two contacts per wheel with forces, patches and
 creepages), then times :func:`railsim.replay.replay` to an ``.rrd`` (median of
 3; the first replay is run once before, to warm the imports). Prints the
-seconds and the split between reading the MCAP and logging to Rerun.
+seconds and the split between reading the MCAP and logging to Rerun. ``--readers`` also times
+the two readers alone on the same file (median of ``--repeat``): the replay's fast decoder
+(:mod:`railsim.replay.decoder`) against the standard :func:`railsim.results.read_run` (the
+numbers behind keeping the fast decoder).
 """
 
 from __future__ import annotations
@@ -36,15 +39,6 @@ segments:
 """
 
 
-def _quat_from_matrices(R: np.ndarray) -> np.ndarray:
-    """(n, 3, 3) rotation matrices -> (n, 4) quaternions w, x, y, z (rotations far from 180 deg)."""
-    w = 0.5 * np.sqrt(np.maximum(1.0 + R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2], 1e-12))
-    x = (R[:, 2, 1] - R[:, 1, 2]) / (4.0 * w)
-    y = (R[:, 0, 2] - R[:, 2, 0]) / (4.0 * w)
-    z = (R[:, 1, 0] - R[:, 0, 1]) / (4.0 * w)
-    return np.stack([w, x, y, z], axis=1)
-
-
 def _rz(a):
     c, s = np.cos(a), np.sin(a)
     o, i = np.zeros_like(a), np.ones_like(a)
@@ -64,6 +58,7 @@ def write_synthetic_run(path, seconds: float = 60.0, rate_hz: float = 1000.0, sp
     from railsim.config.track import TrackConfig
     from railsim.config.vehicle import VehicleConfig
     from railsim.contact import layout as L
+    from railsim.frames import quaternions_of
     from railsim.results import RunWriter
     from railsim.track.alignment import Alignment
 
@@ -93,7 +88,7 @@ def write_synthetic_run(path, seconds: float = 60.0, rate_hz: float = 1000.0, sp
     Rb = R @ _rz(yaw) @ _ry(spin)
     ey, ez = R[..., :, 1], R[..., :, 2]
     xyz = pos + lat[..., None] * ey + zs[None, :, None] * ez
-    quat = _quat_from_matrices(Rb.reshape(-1, 3, 3)).reshape(n, nb, 4)
+    quat = quaternions_of(Rb)                                      # (n, nb, 4) w, x, y, z
     pose = np.concatenate([xyz, quat], -1)
     vel = np.zeros((n, nb, 6))
     vel[..., :3] = speed * R[..., :, 0]
@@ -147,6 +142,7 @@ def main():
     ap.add_argument("--rate", type=float, default=1000.0)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--keep", type=Path, default=None, help="keep the .mcap and .rrd in this folder")
+    ap.add_argument("--readers", action="store_true", help="also time the fast decoder and read_run alone")
     a = ap.parse_args()
 
     from railsim.replay import replay
@@ -171,6 +167,16 @@ def main():
               f".rrd ({rrd.stat().st_size / 1e6:.1f} MB): median {statistics.median(times):.2f} s of "
               f"{', '.join(f'{x:.2f}' for x in times)} (read {rep.read_seconds:.2f} s, "
               f"log {rep.log_seconds:.2f} s)")
+        if a.readers:
+            from railsim.replay import read_for_replay
+
+            for how in ("fast", "read_run"):
+                tt = []
+                for k in range(a.repeat):
+                    t0 = time.perf_counter()
+                    read_for_replay(mcap, reader=how)
+                    tt.append(time.perf_counter() - t0)
+                print(f"reader {how}: median {statistics.median(tt):.2f} s of {', '.join(f'{x:.2f}' for x in tt)}")
 
 
 if __name__ == "__main__":

@@ -92,3 +92,51 @@ def mirror_pose(pose):
     """Mirror a wheelset pose (y, z, roll, yaw) in the track x-z plane."""
     y, z, roll, yaw = pose
     return (-y, z, -roll, -yaw)
+
+
+# ---------------------------------------------------------------------------- quaternions
+@njit(cache=True)
+def quaternions(rot, out):
+    """Unit quaternions (w, x, y, z) of rotation matrices ``rot`` (n, 3, 3) into ``out`` (n, 4).
+
+    Shepperd's method: the largest of w, x, y, z is computed first (no loss of precision near
+    180 degrees). The one conversion of the package: the simulation writes these to the results
+    file and the replay draws with them (:func:`quaternions_of` for any array shape).
+    """
+    for i in range(rot.shape[0]):
+        R = rot[i]
+        tr = R[0, 0] + R[1, 1] + R[2, 2]
+        if tr > 0.0:
+            s = 0.5 / np.sqrt(tr + 1.0)
+            out[i, 0] = 0.25 / s
+            out[i, 1] = (R[2, 1] - R[1, 2]) * s
+            out[i, 2] = (R[0, 2] - R[2, 0]) * s
+            out[i, 3] = (R[1, 0] - R[0, 1]) * s
+        else:
+            k = 0
+            if R[1, 1] > R[k, k]:
+                k = 1
+            if R[2, 2] > R[k, k]:
+                k = 2
+            i1 = (k + 1) % 3
+            i2 = (k + 2) % 3
+            s = 2.0 * np.sqrt(max(1.0 + R[k, k] - R[i1, i1] - R[i2, i2], 1e-300))
+            out[i, 0] = (R[i2, i1] - R[i1, i2]) / s
+            out[i, 1 + k] = 0.25 * s
+            out[i, 1 + i1] = (R[i1, k] + R[k, i1]) / s
+            out[i, 1 + i2] = (R[i2, k] + R[k, i2]) / s
+
+
+def quaternions_of(rot, scalar_last: bool = False) -> np.ndarray:
+    """Quaternions of rotation matrices of any leading shape (..., 3, 3) -> (..., 4).
+
+    ``(w, x, y, z)``, or ``(x, y, z, w)`` with ``scalar_last`` (Rerun's order); computed by
+    :func:`quaternions`.
+    """
+    R = np.asarray(rot, dtype=np.float64)
+    flat = np.ascontiguousarray(R.reshape(-1, 3, 3))
+    q = np.empty((flat.shape[0], 4))
+    quaternions(flat, q)
+    if scalar_last:
+        q = q[:, [1, 2, 3, 0]]
+    return q.reshape(R.shape[:-2] + (4,))

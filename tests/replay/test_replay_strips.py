@@ -66,7 +66,9 @@ def _unknown_fields() -> bytes:
 
 def test_fast_decoder_skips_unknown_fields():
     """Unknown fields (a later schema) inside WheelContacts, Contact and PatchStrip are skipped."""
-    from railsim.replay import rerun_log as RL
+    from railsim.replay import decoder as D
+
+    TAB, SPEC, NCF = D.tables()
 
     rng = np.random.default_rng(5)
     rows = rng.normal(size=(4, L.NSP))
@@ -86,13 +88,14 @@ def test_fast_decoder_skips_unknown_fields():
     assert len(S.Contact.FromString(odd).strips) == 4  # protobuf itself agrees on the content
     out = []
     for buf in (wheel(plain, b""), wheel(odd, ext)):
-        cons = np.full((RL._NCF, 1, 1, L.MAXC), np.nan)
+        cons = np.full((NCF, 1, 1, L.MAXC), np.nan)
         acts = np.zeros((1, 1, L.MAXC), np.bool_)
         svals = np.zeros((4, L.NSP))
         sstart = np.zeros((1, 1, L.MAXC), np.int64)
         scount = np.zeros((1, 1, L.MAXC), np.int64)
         scur = np.zeros(1, np.int64)
-        ok = RL._contacts(buf, 0, buf.shape[0], cons, acts, 0, 0, np.zeros(RL._NCF), svals, sstart, scount, scur)
+        ok = D._contacts(buf, 0, buf.shape[0], TAB, SPEC, cons, acts, 0, 0, np.zeros(NCF), svals, sstart, scount,
+                         scur)
         assert ok
         out.append((cons, acts, svals, scount))
     (c0, a0, s0, n0), (c1, a1, s1, n1) = out
@@ -101,13 +104,13 @@ def test_fast_decoder_skips_unknown_fields():
     assert c1[12, 0, 0, 1] == 5e4 and c1[0, 0, 0, 1] == 0.003  # normal force, y_wheel
     # a group (wire type 3) is not skippable: the decoder says so and read_run takes over
     bad = wheel(plain + _varint(44 << 3 | 3), b"")
-    assert not RL._contacts(bad, 0, bad.shape[0], cons, acts, 0, 0, np.zeros(RL._NCF), np.zeros((4, L.NSP)),
-                            sstart, scount, np.zeros(1, np.int64))
+    assert not D._contacts(bad, 0, bad.shape[0], TAB, SPEC, cons, acts, 0, 0, np.zeros(NCF), np.zeros((4, L.NSP)),
+                           sstart, scount, np.zeros(1, np.int64))
 
 
 def test_strip_patch_geometry():
     """An elliptic patch cut in strips: closed outline, mesh area pi a b, step-local triangles."""
-    from railsim.replay.rerun_log import strip_patches
+    from railsim.replay.geometry import strip_patches
 
     a, b, m = 5e-3, 10e-3, 40
     w = 2 * b / m
