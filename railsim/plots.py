@@ -35,7 +35,7 @@ _RUN_COLOURS = ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", 
 # ---------------------------------------------------------------------- input
 def load_run(path):
     """RunData of ``path`` (fast decoder; read_run for cut or damaged files)."""
-    from railsim.replay.rerun_log import read_for_replay
+    from railsim.replay import read_for_replay
 
     return read_for_replay(str(path))[0]
 

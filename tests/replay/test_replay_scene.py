@@ -279,13 +279,6 @@ def test_frames_quaternions_match_scipy_and_the_simulation():
     np.testing.assert_array_equal(xyzw.reshape(-1, 4), q[:, [1, 2, 3, 0]])
 
 
-def test_rerun_log_alias_still_reads():
-    from railsim.replay import read_for_replay
-    from railsim.replay.rerun_log import read_for_replay as old
-
-    assert old is read_for_replay
-
-
 def test_benchmark_module_imports():
     import importlib.util
 
