@@ -320,7 +320,7 @@ def run_study(study_path, out_dir, workers: int = 1, scheduler: str = "local", r
             for f in pool.as_completed(futs):
                 row = f.result()
                 rows[row["case_key"]] = row
-                failed += row["status"] in ("error", "solver error", "diverged")
+                failed += row["status"] in ("error", "solver error", "diverged", "stalled", "suspension out of range")
                 write_table(table, list(rows.values()), text, csv)
                 done += 1
                 if progress:

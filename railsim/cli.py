@@ -306,6 +306,10 @@ def run(
     console.print(t)
     if summary["stop_message"]:
         console.print(f"stop: {summary['stop_reason']} ({summary['stop_message']})")
+    warns = summary.get("suspension_warnings") or []
+    if warns:  # stop.suspension: warn (the run went on; every warning is in the file's summary)
+        console.print(f"warning: {len(warns)} suspension range(s) exceeded (stop.suspension: warn), the first: "
+                      f"{warns[0]}", markup=False)
     console.print(f"simulated {summary['simulated_time']:.2f} s over {summary['distance']:.1f} m in "
                   f"{summary['wall_time']:.1f} s wall (real-time factor {summary['real_time_factor']:.2f}, "
                   f"{summary['wall_per_simulated_second']:.2f} s wall per simulated second, step "

@@ -22,6 +22,7 @@ from railsim.config.base import load_yaml, validation_error_to_input_error
 from railsim.config.scenario import ScenarioConfig
 from railsim.contact import layout as L
 from railsim.errors import RailsimInputError
+from railsim.frames import quaternions
 from railsim.track.core import COL_KAPPA, interp_column
 from railsim.vehicle import coupling as C
 
@@ -68,34 +69,6 @@ def _versions() -> dict:
         except Exception:
             out[p] = "?"
     return out
-
-
-@njit(cache=True)
-def _quaternions(rot, out):
-    """Unit quaternions (w, x, y, z) of rotation matrices rot (n, 3, 3) into out (n, 4)
-    (Shepperd's method: the largest of w, x, y, z is computed first)."""
-    for i in range(rot.shape[0]):
-        R = rot[i]
-        tr = R[0, 0] + R[1, 1] + R[2, 2]
-        if tr > 0.0:
-            s = 0.5 / math.sqrt(tr + 1.0)
-            out[i, 0] = 0.25 / s
-            out[i, 1] = (R[2, 1] - R[1, 2]) * s
-            out[i, 2] = (R[0, 2] - R[2, 0]) * s
-            out[i, 3] = (R[1, 0] - R[0, 1]) * s
-        else:
-            k = 0
-            if R[1, 1] > R[k, k]:
-                k = 1
-            if R[2, 2] > R[k, k]:
-                k = 2
-            i1 = (k + 1) % 3
-            i2 = (k + 2) % 3
-            s = 2.0 * math.sqrt(max(1.0 + R[k, k] - R[i1, i1] - R[i2, i2], 1e-300))
-            out[i, 0] = (R[i2, i1] - R[i1, i2]) / s
-            out[i, 1 + k] = 0.25 * s
-            out[i, 1 + i1] = (R[i1, k] + R[k, i1]) / s
-            out[i, 1 + i2] = (R[i2, k] + R[k, i2]) / s
 
 
 @njit(cache=True)
@@ -232,13 +205,52 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
     aoa = np.zeros(nws)
     dt_out = 1.0 / sc.output.rate_hz
     state = {"next_out": 0.0, "stop": None, "message": "", "wall0": time.perf_counter(), "last_prog": 0.0,
-             "steps": 0, "t": 0.0, "calls_at_step": 0, "floor_lowered": 0, "floor_events": 0}
+             "steps": 0, "t": 0.0, "calls_at_step": 0, "floor_lowered": 0, "floor_events": 0,
+             "integrating": False, "wall_step": 0.0}
     max_aoa = np.zeros(nws)
     max_lat = np.zeros(nws)
     max_yq = np.zeros(nws)
     r_nominal = np.array([w.nominal_radius for w in veh.wheelsets])
     drive = model.bodies[model.drive_node]
     s_drive0 = drive.station
+    # suspension sanity (stop.suspension): deflections against their ranges at every output sample
+    susp_limits = model.suspension_limits
+    susp_peak = {"ratio": 0.0, "k": -1, "value": 0.0, "t": 0.0}
+    susp_warned: dict = {}  # (element, direction) -> the first warning's text
+    stall = sc.stop.stall
+
+    def suspension_text(k, value, t, ws_station):
+        name, pair, direction, unit, origin, axis = model.suspension_labels[k]
+        lim = susp_limits[k]
+        if unit == "m":
+            what = f"{1e3 * value:+.1f} mm, beyond its range of +/-{1e3 * lim:.4g} mm"
+        else:
+            what = f"{value:+.4f} rad, beyond its range of +/-{lim:.4g} rad"
+        free = " (it has no stiffness in that direction)" if model.suspension_free[k] else ""
+        return (f"element {name} ({pair}): {direction} deflection {what}{free} ({origin}: "
+                f"vehicle.elements.{name}.deflection_limit) at t = {t:.3f} s, {drive.name} at station "
+                f"{ws_station:.2f} m")
+
+    def check_suspension(t):
+        """False when the run stops (stop.suspension: stop)."""
+        d = model.suspension_deflections()
+        ratio = np.abs(d) / susp_limits
+        k = int(np.argmax(ratio))
+        if ratio[k] > susp_peak["ratio"]:
+            susp_peak.update(ratio=float(ratio[k]), k=k, value=float(d[k]), t=t)
+        if ratio[k] <= 1.0:
+            return True
+        station = float(model.drive_station)
+        if sc.stop.suspension == "stop":
+            state["stop"] = "suspension out of range"
+            state["message"] = (suspension_text(k, d[k], t, station)
+                                + "; stop.suspension: warn lets the run go on")
+            return False
+        for j in np.nonzero(ratio > 1.0)[0]:
+            key = model.suspension_labels[j][:3]
+            if key not in susp_warned and len(susp_warned) < 100:
+                susp_warned[key] = suspension_text(int(j), d[j], t, station)
+        return True
 
     def sample(t):
         q, qt = model.coordinates()
@@ -248,7 +260,7 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
             return False
         st = model.evaluate(q, qt)
         pose[:, :3] = model.pos
-        _quaternions(model.rot, quat)
+        quaternions(model.rot, quat)
         pose[:, 3:] = quat
         bvel[:, :3] = model.vel
         bvel[:, 3:] = model.omg
@@ -291,6 +303,8 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
                                 f"{1e3 * wsa[w, 1]:.1f} mm, station {wsa[w, 0]:.2f} m, t = {t:.3f} s"
                                 + (" (contact at the edge of the profiles)" if st & L.ST_EDGE else ""))
             return False
+        if sc.stop.suspension != "off" and not check_suspension(t):
+            return False
         return True
 
     interrupted = {"flag": False, "name": "Ctrl-C"}
@@ -299,7 +313,32 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         interrupted["flag"] = True
         interrupted["name"] = "Ctrl-C" if signum == signal.SIGINT else signal.Signals(signum).name
 
+    # stall guard (stop.stall): (wall, t) checkpoints a twentieth of the window apart; the progress over
+    # the window is measured from the newest checkpoint at least a window old (so over a window to
+    # 1.05 windows: never less than the progress over exactly one window)
+    marks = [(0.0, 0.0)]  # set when the integration starts
+    recent_steps = np.zeros(100)  # DOPRI5: the last 100 accepted steps (a ring)
+    ring = {"n": 0}
+
+    def stalled(wall, t, in_step):
+        """The stall message, or None (stop.stall.min_progress over stop.stall.window)."""
+        if stall.min_progress <= 0.0 or wall - marks[0][0] < stall.window:
+            return None
+        while len(marks) > 1 and marks[1][0] <= wall - stall.window:
+            del marks[0]
+        done = t - marks[0][1]
+        if done >= stall.min_progress:
+            return None
+        hung = wall - state["wall_step"]
+        where = (f"the step after t = {t:.6f} s has run {hung:.3g} s wall without ending"
+                 if in_step and hung > 0.5 * stall.window else f"t = {t:.6f} s")
+        return (f"the simulation advanced {done:.3g} s in the last {wall - marks[0][0]:.3g} s wall, less than "
+                f"stop.stall.min_progress = {stall.min_progress:g} s per stop.stall.window = {stall.window:g} s "
+                f"({where}; solver.method {method}): use a larger solver.step or a cheaper contact model, or lower "
+                "stop.stall.min_progress (0 turns the guard off)")
+
     def post_step(mbs, t):
+        h_acc = t - state["t"]
         state["t"] = t
         state["calls_at_step"] = model.calls
         if state["floor_lowered"]:
@@ -319,10 +358,38 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
             state["stop"] = "wall-time limit"
             state["message"] = f"{wall:.1f} s wall at t = {t:.3f} s"
             return False
+        state["wall_step"] = wall
+        if wall - marks[-1][0] >= 0.05 * stall.window:
+            marks.append((wall, t))
+        msg = stalled(wall, t, False)
+        if msg is None and method == "DOPRI5" and stall.min_step > 0.0:
+            recent_steps[ring["n"] % 100] = h_acc
+            ring["n"] += 1
+            if ring["n"] >= 100 and recent_steps.mean() < stall.min_step:
+                msg = (f"DOPRI5's accepted step averaged {recent_steps.mean():.2e} s over the last 100 steps at "
+                       f"t = {t:.6f} s, below stop.stall.min_step = {stall.min_step:g} s: raise "
+                       f"solver.dopri_tolerance ({sc.solver.dopri_tolerance:g}) or solver.dopri_min_step "
+                       f"({sc.solver.dopri_min_step:g} s), use solver.method: RK44, or lower stop.stall.min_step "
+                       "(0 turns it off)")
+        if msg is not None:
+            state["stop"], state["message"] = "stalled", msg
+            return False
         if progress is not None and wall - state["last_prog"] > 0.2:
             state["last_prog"] = wall
             progress({"t": t, "T": T_end, "distance": model.drive_station - s_drive0, "rtf": t / max(wall, 1e-9)})
         return True
+
+    def watch():
+        """Called every 64th right-hand side: the stall guard within a step that does not end (a
+        RuntimeError ends the solver; the run keeps the stop reason ``stalled``), then DOPRI5's
+        guard at its minimum step."""
+        if state["integrating"]:
+            msg = stalled(time.perf_counter() - state["wall0"], state["t"], True)
+            if msg is not None:
+                state["stop"], state["message"] = "stalled", msg
+                raise RuntimeError(msg)
+        if method == "DOPRI5":
+            dopri_watch()
 
     def dopri_watch():
         """Guard against Exudyn's DOPRI5 retrying one step forever at its minimum step size.
@@ -378,7 +445,6 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         # the contact forces are only piecewise smooth (contact jumps between tread and flange):
         # without a floor the error control shrinks the step without end
         ti.minimumStepSize = sc.solver.dopri_min_step
-        model.watch = dopri_watch
     if method == "GeneralizedAlpha":
         if sc.solver.jacobian == "contact":
             model.enable_contact_jacobian()
@@ -396,6 +462,7 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         driver = EventSwitchingSolver(model, sc.solver.implicit_step, h, sc.solver.event_window, common_settings,
                                       newton_absolute=sc.solver.implicit_newton_tolerance)
     model.mbs.SetPostStepUserFunction(post_step)
+    model.watch = watch
     # SIGTERM and SIGHUP (a closed terminal, a scheduler's kill) end the run like Ctrl-C
     stops = [sig for sig in (signal.SIGINT, getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None))
              if sig is not None]
@@ -407,6 +474,10 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         sample(0.0)
         state["next_out"] = dt_out
         if state["stop"] is None:
+            # the stall window starts with the integration (the kernels are compiled by now)
+            marks[0] = (time.perf_counter() - wall0, 0.0)
+            state["wall_step"] = marks[0][0]
+            state["integrating"] = True
             if driver is not None:
                 driver.run(T_end, post_step)
             else:
@@ -415,10 +486,12 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         state["stop"], state["message"] = "interrupted", "KeyboardInterrupt"
     except Exception as exc:  # the solver failed: keep what was written
         error = exc
-        state["stop"] = "solver error"
-        # the stall guard's own message, not Exudyn's wrapping of it
-        state["message"] = state.get("stall") or f"{type(exc).__name__}: {exc}"
+        if state["stop"] != "stalled":  # the stall guard's own stop (raised within a step)
+            state["stop"] = "solver error"
+            # the DOPRI5 guard's own message, not Exudyn's wrapping of it
+            state["message"] = state.get("stall") or f"{type(exc).__name__}: {exc}"
     finally:
+        state["integrating"] = False
         for sig, handler in old.items():
             signal.signal(sig, handler)
     wall = time.perf_counter() - wall0
@@ -448,6 +521,14 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
         summary["jacobians"] = int(it.newtonJacobiCount)
     if model.jacobian is not None:
         summary["contact_jacobian_kernel_calls"] = model.jacobian.kernel_calls
+    if susp_peak["k"] >= 0:  # the element closest to (or furthest beyond) its range
+        name, pair, direction, unit, _, _ = model.suspension_labels[susp_peak["k"]]
+        scale, u = (1e3, "mm") if unit == "m" else (1.0, "rad")
+        summary["suspension_peak"] = (f"{name} ({pair}) {direction}: {scale * susp_peak['value']:+.4g} {u} of "
+                                      f"{scale * susp_limits[susp_peak['k']]:.4g} {u} at t = {susp_peak['t']:.3f} s")
+        summary["suspension_peak_ratio"] = susp_peak["ratio"]
+    if susp_warned:
+        summary["suspension_warnings"] = list(susp_warned.values())
     for i, n in enumerate(model.wheelset_names):
         summary[f"max_aoa_mrad.{n}"] = float(1e3 * max_aoa[i])
         summary[f"max_lateral_mm.{n}"] = float(1e3 * max_lat[i])

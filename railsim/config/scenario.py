@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from railsim.config.base import StrictModel, load_model
 from railsim.config.contact import ContactModelOptions, MaterialConfig
@@ -45,7 +45,7 @@ class Solver(StrictModel):
     exists across a contact jump); ``implicit``: generalized-alpha at ``implicit_step`` between contact
     events and RK44 at ``step`` for ``event_window`` after each (:mod:`railsim.vehicle.implicit`; the
     fast method at low speed, where creep damping limits RK44 to ~0.1 ms steps); ``auto``: ``implicit``
-    where RK44 would need steps below 0.25 ms (below about 20 km/h for the Manchester wagon), else RK44.
+    where RK44 would need steps below 0.3 ms (below about 20 km/h for the Manchester wagon), else RK44.
     """
 
     method: Literal["RK44", "DOPRI5", "GeneralizedAlpha", "implicit", "auto"] = Field(
@@ -75,10 +75,41 @@ class Output(StrictModel):
         default_factory=lambda: ["bodies", "tf", "wheelsets", "contacts"])
 
 
+class Stall(StrictModel):
+    """Stall guard: stop with reason ``stalled`` instead of running (or hanging) on at a crawl.
+
+    Defaults never act on a healthy run: the slowest healthy runs (the heaviest contact models, a
+    loaded 2-core machine) advance about 1-6 simulated seconds per minute of wall (real-time factor
+    0.02-0.1), 100-600 times the default ``min_progress`` per ``window``. The window starts with the
+    integration (after the kernels are compiled). Checked after every step and, every 64
+    right-hand sides, within a step that does not end (its progress counts as zero).
+    """
+
+    window: float = Field(60.0, ge=0.01, le=86400.0, description="wall seconds over which the progress is measured")
+    min_progress: float = Field(
+        0.01, ge=0.0, le=3600.0, description="stop as stalled when the simulated time advanced less than this [s] "
+                                             "over the last 'window' wall seconds; 0: off")
+    min_step: float = Field(
+        1e-6, ge=0.0, le=0.01, description="DOPRI5: stop as stalled when its accepted step, averaged over the last "
+                                           "100 steps, falls below this [s]; 0: off")
+
+
 class Stop(StrictModel):
     wall_time: float | None = Field(None, gt=0.0, description="stop after this many wall seconds")
+    stall: Stall = Field(default_factory=Stall, description="stall guard (minimum progress per wall time, "
+                                                            "DOPRI5's minimum mean step)")
+    suspension: Literal["stop", "warn", "off"] = Field(
+        "stop", description="a suspension element deflected beyond its deflection_limit (vehicle file): stop the run "
+                            "(stop reason 'suspension out of range'), warn (recorded in the summary, the run goes on) "
+                            "or off")
     max_lateral: float = Field(0.030, gt=0.0, description="derailment: wheelset lateral displacement limit [m]")
     max_yq: float = Field(3.0, gt=0.0, description="stop when a wheel's Y/Q exceeds this (sustained over 2 m)")
+
+    @field_validator("suspension", mode="before")
+    @classmethod
+    def _yaml_off(cls, v):
+        # YAML 1.1 reads an unquoted off / on (and no / yes) as a boolean
+        return {False: "off", True: "stop"}.get(v, v) if isinstance(v, bool) else v
 
 
 class Contact(ContactModelOptions):

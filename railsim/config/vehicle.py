@@ -23,6 +23,15 @@ Inertia = Annotated[float, Field(gt=0.0, le=1e7)]
 Inertia3 = tuple[Inertia, Inertia, Inertia]
 #: a body mass [kg] (a locomotive carbody is about 1e5 kg)
 Mass = Annotated[float, Field(gt=0.0, le=1e6)]
+#: a suspension deflection limit [m] (from the static position; the run's suspension sanity check)
+Reach = Annotated[float, Field(gt=0.0, le=10.0)]
+#: a suspension rotation limit [rad]
+AngleReach = Annotated[float, Field(gt=0.0, le=3.14)]
+
+#: the sanity check of every element (``stop.suspension`` of the scenario): what ``deflection_limit``
+#: means, and its default
+_LIMIT_DOC = ("sanity range [m] of the deflection from the static position (the run stops, or warns with "
+              "stop.suspension: warn, beyond it)")
 
 
 class Body(StrictModel):
@@ -65,6 +74,9 @@ class LinearSpringDamper(StrictModel):
     position: Vec3 = Field(description="attachment point in the vehicle frame (both bodies) [m]")
     stiffness: Vec6 = Field(description="kx, ky, kz [N/m], krx, kry, krz [N m/rad]")
     damping: Vec6 = Field((0.0,) * 6, description="cx, cy, cz [N s/m], crx, cry, crz [N m s/rad]")
+    deflection_limit: tuple[Reach, Reach, Reach] | None = Field(
+        None, description=_LIMIT_DOC + ", x, y, z in the frame of bodies[0]; default 30, 30, 60 mm for a primary "
+                          "element (one of the bodies a wheelset or an axlebox on a bearing), else 150, 100, 100 mm")
 
 
 class BumpStop(StrictModel):
@@ -78,6 +90,8 @@ class BumpStop(StrictModel):
     gap: float = Field(ge=0.0, description="free play before the stop acts [m]")
     table: list[tuple[float, float]] = Field(
         min_length=2, description="(relative displacement [m], force [N]) pairs, increasing, beyond the gap")
+    deflection_limit: Reach | None = Field(
+        None, description=_LIMIT_DOC + " along the axis; default the table's last displacement (the stop solid)")
 
     @field_validator("table")
     @classmethod
@@ -101,6 +115,9 @@ class Torsion(StrictModel):
     bodies: tuple[str, str]
     stiffness: float = Field(ge=0.0, description="[N m/rad]")
     damping: float = Field(0.0, ge=0.0, description="[N m s/rad]")
+    deflection_limit: AngleReach | None = Field(
+        None, description="sanity range [rad] of the relative rotation (the run stops, or warns with "
+                          "stop.suspension: warn, beyond it); default 0.1 rad for anti_roll_bar, 0.35 for yaw_stiffness")
 
 
 class Bearing(StrictModel):
@@ -114,6 +131,9 @@ class Bearing(StrictModel):
     tilt_stiffness: float = Field(gt=0.0, description="rotational penalty stiffness about x and z [N m/rad]")
     damping: float = Field(0.0, ge=0.0, description="translational damping [N s/m]")
     tilt_damping: float = Field(0.0, ge=0.0, description="rotational damping [N m s/rad]")
+    deflection_limit: Reach | None = Field(
+        None, description=_LIMIT_DOC + ", each of x, y, z; default 5 mm (the bearing's penalty stiffness "
+                          "lets it yield well under 1 mm)")
 
 
 Element = Annotated[Union[LinearSpringDamper, BumpStop, Torsion, Bearing], Field(discriminator="type")]

@@ -15,6 +15,13 @@
   integrators its ``jacobianUserFunction`` is the finite-difference Jacobian of that kernel
   (:meth:`VehicleModel.enable_contact_jacobian`, :mod:`railsim.vehicle.implicit`).
 
+Suspension sanity (:meth:`VehicleModel.suspension_deflections`, checked by the run at every output
+sample, ``stop.suspension``): every element's deflection from its static position against a range,
+its ``deflection_limit`` in the vehicle file or a default: primary elements (to a wheelset, or to an
+axlebox on a bearing) 30, 30, 60 mm in x, y, z; secondary 150, 100, 100 mm; bearings 5 mm; bump
+stops the end of their table; anti-roll bars 0.1 rad, yaw stiffness 0.35 rad (:data:`PRIMARY_RANGE`
+and the constants after it).
+
 Initial state (documented choice): the vehicle is placed on the track with
 every body's reference frame on the track frame at its own station; the
 wheelsets at the rigid rest pose for the initial lateral offset
@@ -32,6 +39,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from railsim.contact import layout as L
 from railsim.config.contact import model_options
@@ -51,6 +59,20 @@ R_AXLE_Z = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 AXLE_Z_ORDER = [0, 2, 1, 3, 5, 4]
 #: time constant of the speed holder [s]
 DRIVE_TAU = 0.5
+#: default sanity ranges of the suspension elements (``deflection_limit`` in the vehicle file): the
+#: deflection from the static position beyond which a run stops (``stop.suspension``) [m, rad].
+#: Primary (an element to a wheelset, or to an axlebox that has a bearing on one): x, y, z in the
+#: frame of bodies[0]; an axlebox guide allows a few mm, a primary lateral stop some 10-20 mm, a
+#: vertical spring its static deflection (~40 mm) again.
+PRIMARY_RANGE = (0.030, 0.030, 0.060)
+#: secondary (between sprung bodies): the longitudinal shear of a side spring in a 100 m curve is
+#: about 95 mm (bogie yaw 0.095 rad at 1 m); lateral and vertical: beyond the stops of a coach
+SECONDARY_RANGE = (0.150, 0.100, 0.100)
+#: a bearing (penalty stiffness, yields well under 1 mm): x, y, z
+BEARING_RANGE = 0.005
+#: relative rotation of the torsion elements [rad] (a bogie's yaw in a 35 m curve is ~0.27 rad)
+ROTATION_RANGE = {"anti_roll_bar": 0.10, "yaw_stiffness": 0.35}
+_DIRECTIONS = ("longitudinal (x)", "lateral (y)", "vertical (z)")
 
 
 @dataclass
@@ -64,6 +86,35 @@ class BodyInfo:
     station: float
     pos0: np.ndarray = field(default_factory=lambda: np.zeros(3))
     R0: np.ndarray = field(default_factory=lambda: np.eye(3))
+
+
+@njit(cache=True)
+def _suspension_deflections(pos, rot, ia, ib, iframe, la, lb, ea, eb, eaxis, etype, epa, epb, out):
+    """:meth:`VehicleModel.suspension_deflections` into ``out`` (linear checks: three rows per
+    element, x, y, z; then one per nonlinear element)."""
+    n = ia.shape[0]
+    for r in range(n):
+        a, b, f, k = ia[r], ib[r], iframe[r], r % 3
+        d = 0.0
+        for m in range(3):
+            pa = pos[a, m] + rot[a, m, 0] * la[r, 0] + rot[a, m, 1] * la[r, 1] + rot[a, m, 2] * la[r, 2]
+            pb = pos[b, m] + rot[b, m, 0] * lb[r, 0] + rot[b, m, 1] * lb[r, 1] + rot[b, m, 2] * lb[r, 2]
+            d += rot[f, m, k] * (pb - pa)
+        out[r] = d
+    for e in range(ea.shape[0]):
+        a, b, ax = ea[e], eb[e], eaxis[e]
+        d = 0.0
+        if etype[e] == C.E_BUMP:
+            for m in range(3):
+                pa = pos[a, m] + rot[a, m, 0] * epa[e, 0] + rot[a, m, 1] * epa[e, 1] + rot[a, m, 2] * epa[e, 2]
+                pb = pos[b, m] + rot[b, m, 0] * epb[e, 0] + rot[b, m, 1] * epb[e, 1] + rot[b, m, 2] * epb[e, 2]
+                d += rot[a, m, ax] * (pb - pa)
+        else:  # the small-angle relative rotation of vehicle_forces
+            i1 = (ax + 1) % 3
+            i2 = (ax + 2) % 3
+            for m in range(3):
+                d += 0.5 * (rot[a, m, i2] * rot[b, m, i1] - rot[a, m, i1] * rot[b, m, i2])
+        out[n + e] = d
 
 
 def _track_pose(align: Alignment, s: float):
@@ -195,6 +246,12 @@ class VehicleModel:
         self.by_name = {b.name: b for b in self.bodies}
         # -- linear connectors ----------------------------------------------------------
         self.connectors = []
+        # suspension sanity checks (suspension_deflections): per check the element, its two body
+        # indices, the attachment points in the bodies' frames, the frame body and the limit
+        susp = {"elem": [], "a": [], "b": [], "la": [], "lb": [], "frame": [], "limit": [], "label": [],
+                "free": []}
+        bearing_on_ws = {n for e in vehicle.elements if e.type == "bearing"
+                         for n in e.bodies if n not in {w.name for w in vehicle.wheelsets}}
         for e in vehicle.elements:
             if e.type not in ("spring_damper", "bearing"):
                 continue
@@ -234,6 +291,26 @@ class VehicleModel:
                 la = np.array([0.0, la[1], 0.0])
             if B_.is_wheelset:
                 lb = np.array([0.0, lb[1], 0.0])
+            # sanity range: x, y, z in the frame of bodies[0] (the other body's if that is a wheelset)
+            if e.deflection_limit is not None:
+                lim = (e.deflection_limit,) * 3 if e.type == "bearing" else tuple(e.deflection_limit)
+                origin = "vehicle file"
+            elif e.type == "bearing":
+                lim, origin = (BEARING_RANGE,) * 3, "default for a bearing"
+            elif spinning or A_.name in bearing_on_ws or B_.name in bearing_on_ws:
+                lim, origin = PRIMARY_RANGE, "default for a primary element"
+            else:
+                lim, origin = SECONDARY_RANGE, "default for a secondary element"
+            for k in range(3):
+                susp["elem"].append(e.name)
+                susp["a"].append(A_.index)
+                susp["b"].append(B_.index)
+                susp["la"].append(la)
+                susp["lb"].append(lb)
+                susp["frame"].append(B_.index if A_.is_wheelset and not B_.is_wheelset else A_.index)
+                susp["limit"].append(lim[k])
+                susp["label"].append((e.name, f"{A_.name}-{B_.name}", _DIRECTIONS[k], "m", origin, k))
+                susp["free"].append(e.type == "spring_damper" and e.stiffness[k] == 0.0)
             ma = mbs.AddMarker(MarkerBodyRigid(bodyNumber=A_.body, localHT=exu.HT(rotation=Rj, translation=la)))
             # body B's joint frame must coincide with A's at rest: rotate by R_B^T R_A Rj
             mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=B_.body,
@@ -272,6 +349,32 @@ class VehicleModel:
                 self.eaxis[k] = 0 if e.type == "anti_roll_bar" else 2
                 self.epar[k, 0] = e.stiffness
                 self.epar[k, 1] = e.damping
+        # nonlinear elements' sanity ranges: a bump stop along its axis, a torsion element about its own
+        self._susp_lin = {k: np.array(v, np.int64) for k, v in susp.items() if k in ("a", "b", "frame")}
+        self._susp_lin.update({k: np.array(susp[k], float).reshape(-1, 3) for k in ("la", "lb")})
+        self._susp_lin["limit"] = np.array(susp["limit"], float)
+        labels = list(susp["label"])
+        lim_nl = []
+        for k, e in enumerate(nl):
+            A_, B_ = (self.by_name[n] for n in e.bodies)
+            if e.type == "bump_stop":
+                lim = e.deflection_limit or e.table[-1][0]
+                origin = "vehicle file" if e.deflection_limit else "default: the end of its table"
+                labels.append((e.name, f"{A_.name}-{B_.name}", _DIRECTIONS["xyz".index(e.axis)], "m", origin, None))
+            else:
+                lim = e.deflection_limit or ROTATION_RANGE[e.type]
+                origin = "vehicle file" if e.deflection_limit else f"default for {e.type}"
+                labels.append((e.name, f"{A_.name}-{B_.name}", "roll" if e.type == "anti_roll_bar" else "yaw", "rad",
+                               origin, None))
+            lim_nl.append(lim)
+        self._susp_nl = len(nl)
+        #: per check: (element, "bodyA-bodyB", direction, unit, where the limit comes from, axis)
+        self.suspension_labels = labels
+        #: per check: the limit [m or rad]
+        self.suspension_limits = np.concatenate([self._susp_lin["limit"].reshape(-1), np.array(lim_nl, float)])
+        #: per check: True where a spring-damper has no stiffness in that direction
+        self.suspension_free = np.array(susp["free"] + [False] * len(nl), bool)
+        self._susp_out = np.zeros(self.suspension_limits.size)
         # -- GenericODE2 buffers (a few containers: railsim.vehicle.coupling layouts) ----
         n = len(self.bodies)
         self.n_nodes = n
@@ -382,6 +485,20 @@ class VehicleModel:
     def drive_station(self) -> float:
         """Station of the speed-holding body at the last call [m]."""
         return float(self.vbuf[C.VB_DRIVE_S])
+
+    def suspension_deflections(self):
+        """Deflection of every suspension check from its static position at the last kernel call.
+
+        Order and limits: :attr:`suspension_labels`, :attr:`suspension_limits`. Linear elements
+        (spring-dampers, bearings): the attachment point of bodies[1] relative to that of
+        bodies[0], in the frame of bodies[0] (of bodies[1] when bodies[0] is a wheelset), x, y, z
+        [m]; bump stops: along their axis [m]; anti-roll bars and yaw stiffness: the relative
+        rotation about their axis [rad] (as :func:`railsim.vehicle.coupling.vehicle_forces`).
+        """
+        sl = self._susp_lin
+        _suspension_deflections(self.pos, self.rot, sl["a"], sl["b"], sl["frame"], sl["la"], sl["lb"],
+                                self.ea, self.eb, self.eaxis, self.etype, self.epa, self.epb, self._susp_out)
+        return self._susp_out
 
     def _vehicle_point(self, p, s0):
         s = s0 + p[0]

@@ -258,20 +258,18 @@ def test_contact_views_of_the_leading_wheelset(short_run, short_rrd):
 
 
 def test_frames_quaternions_match_scipy_and_the_simulation():
-    """railsim.frames.quaternions: the one conversion (the simulation's _quaternions is the same
-    algorithm: bit for bit equal, so the lead can switch the simulation over)."""
+    """railsim.frames.quaternions: the one conversion, used by the simulation's output and the replay."""
     from scipy.spatial.transform import Rotation
 
     from railsim.frames import quaternions, quaternions_of
-    from railsim.simulate import _quaternions
 
     R = Rotation.random(300, random_state=7)
     mats = np.concatenate([R.as_matrix(), Rotation.from_rotvec(np.pi * 0.999 * np.eye(3)).as_matrix()])
     q = np.zeros((len(mats), 4))
     quaternions(mats, q)
-    q_sim = np.zeros_like(q)
-    _quaternions(mats, q_sim)
-    assert np.array_equal(q, q_sim)
+    import railsim.simulate
+
+    assert railsim.simulate.quaternions is quaternions
     back = Rotation.from_quat(q[:, [1, 2, 3, 0]]).as_matrix()
     np.testing.assert_allclose(back, mats, atol=1e-12)
     xyzw = quaternions_of(mats.reshape(3, -1, 3, 3), scalar_last=True)

@@ -4,7 +4,7 @@ import numpy as np
 from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 
-from railsim.simulate import _quaternions
+from railsim.frames import quaternions as _quaternions
 
 
 def test_quaternions_match_scipy():
