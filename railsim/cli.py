@@ -387,7 +387,8 @@ def replay(
     if spawn is None:
         spawn = save is None
     if not spawn and save is None:
-        save = run_file.with_suffix(".rrd")
+        # RUN.mcap.partial (a killed run) -> RUN.rrd, as for RUN.mcap
+        save = Path(str(run_file).removesuffix(".partial")).with_suffix(".rrd")
     with err_console.status("building the Rerun recording..."):
         rep = build_replay(run_file, save=save, spawn=spawn)
     if rep.truncated or rep.note:
@@ -395,7 +396,8 @@ def replay(
                                   "readable step(s)"))
     for w in rep.warnings:
         err_console.print(_styled("warning:", "bold yellow", w))
-    console.print(f"replayed {rep.frames} steps of {run_file} in {rep.elapsed:.1f} s "
+    shown = getattr(rep, "path", None) or run_file
+    console.print(f"replayed {rep.frames} steps of {shown} in {rep.elapsed:.1f} s "
                   f"(read {rep.read_seconds:.1f} s, log {rep.log_seconds:.1f} s)")
     if rep.rrd:
         console.print(f"wrote {rep.rrd} (open it with: rerun {rep.rrd})")
