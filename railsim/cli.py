@@ -351,12 +351,28 @@ def batch(
                                                                       ("completed", "end of track") else ""),
                                    highlight=False, markup=False)
 
+        # Ctrl-C, SIGTERM and SIGHUP stop the study alike, also where the shell started it with SIGINT
+        # ignored (a background job of a script): Python then installs no KeyboardInterrupt handler
+        import signal
+        import threading
+
+        def stop(signum, frame):
+            raise KeyboardInterrupt(signal.Signals(signum).name)
+
+        old = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)):
+                if sig is not None:
+                    old[sig] = signal.signal(sig, stop)
         try:
             res = run_study(study, out, workers=workers, scheduler=scheduler, resume=resume, csv=csv, progress=cb)
         except KeyboardInterrupt:
             err_console.print(f"interrupted: the table in {out} holds the runs that finished; continue with "
                               "--resume", highlight=False)
             raise typer.Exit(130)
+        finally:
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
     console.print(f"{res['runs']} runs: {res['ran']} run now, {res['skipped']} already done; status "
                   + ", ".join(f"{k} {v}" for k, v in sorted(res["status"].items())), highlight=False)
     console.print(f"wrote {res['table']}", markup=False)
