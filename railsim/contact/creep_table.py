@@ -97,7 +97,7 @@ def unpack_table(tab):
     return axes, tab[i0:].reshape(tuple(n) + (3,)).copy(), float(tab[1 + NDIM])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _locate(tab, off, n, v):
     """Cell index and weight of v on the axis at tab[off:off+n] (clamped)."""
     if v <= tab[off]:
@@ -119,7 +119,7 @@ def _locate(tab, off, n, v):
 CUBIC = (False, False, True, True, False)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _linear_weights(tab, off, n, v):
     """First node and four weights of linear interpolation on the axis tab[off:off+n].
 
@@ -129,7 +129,7 @@ def _linear_weights(tab, off, n, v):
     return i - 1, (0.0, 1.0 - t, t, 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _hermite_weights(tab, off, n, v):
     """First node and four weights of cubic Hermite interpolation on the axis tab[off:off+n].
 
@@ -168,8 +168,13 @@ def _hermite_weights(tab, off, n, v):
     return i - 1, (w0, w1, w2, w3)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _axis_weights(tab, off, n, v, cubic):
+    """:func:`_hermite_weights` or :func:`_linear_weights` (``cubic``: a compile-time flag).
+
+    The weight functions are inlined into :func:`table_lookup` (numba IR), so that it keeps no
+    calls and no reference counts on the table around them.
+    """
     if cubic:
         return _hermite_weights(tab, off, n, v)
     return _linear_weights(tab, off, n, v)
@@ -181,7 +186,11 @@ def table_lookup(tab, u0, u1, u2, u3, u4):
 
     Tensor product of one-dimensional rules: cubic Hermite along the inputs flagged in
     :data:`CUBIC` (tau and chi, where the forces bend most between nodes), linear along the
-    others; clamped to the table's range.
+    others; clamped to the table's range. The terms are summed in the order of the nodes
+    (first input outermost) and the nodes of zero weight are skipped: the loops along a linear
+    input run over its two middle nodes only (the outer two weigh 0), and the value index is
+    unsigned (a skipped node may lie before the table; no wraparound code for negative
+    indices).
 
     Returns
     -------
@@ -209,37 +218,45 @@ def table_lookup(tab, u0, u1, u2, u3, u4):
     s2 = n3 * s3
     s1 = n2 * s2
     s0 = n1 * s1
+    # nodes a = lo .. hi - 1 of each input's four
+    lo0, hi0 = (0, 4) if CUBIC[0] else (1, 3)
+    lo1, hi1 = (0, 4) if CUBIC[1] else (1, 3)
+    lo2, hi2 = (0, 4) if CUBIC[2] else (1, 3)
+    lo3, hi3 = (0, 4) if CUBIC[3] else (1, 3)
+    lo4, hi4 = (0, 4) if CUBIC[4] else (1, 3)
+    one = np.uint64(1)
+    two = np.uint64(2)
     r0 = 0.0
     r1 = 0.0
     r2 = 0.0
-    for a0 in range(4):
+    for a0 in range(lo0, hi0):
         v0 = w0[a0]
         if v0 == 0.0:
             continue
         k0 = ov + (j0 + a0) * s0
-        for a1 in range(4):
+        for a1 in range(lo1, hi1):
             v1 = v0 * w1[a1]
             if v1 == 0.0:
                 continue
             k1 = k0 + (j1 + a1) * s1
-            for a2 in range(4):
+            for a2 in range(lo2, hi2):
                 v2 = v1 * w2[a2]
                 if v2 == 0.0:
                     continue
                 k2 = k1 + (j2 + a2) * s2
-                for a3 in range(4):
+                for a3 in range(lo3, hi3):
                     v3 = v2 * w3[a3]
                     if v3 == 0.0:
                         continue
                     k3 = k2 + (j3 + a3) * s3
-                    for a4 in range(4):
+                    for a4 in range(lo4, hi4):
                         v4 = v3 * w4[a4]
                         if v4 == 0.0:
                             continue
-                        k = k3 + (j4 + a4) * s4
+                        k = np.uint64(k3 + (j4 + a4) * s4)
                         r0 += v4 * tab[k]
-                        r1 += v4 * tab[k + 1]
-                        r2 += v4 * tab[k + 2]
+                        r1 += v4 * tab[k + one]
+                        r2 += v4 * tab[k + two]
     return r0, r1, r2
 
 

@@ -20,40 +20,65 @@ from numba import njit
 from railsim.contact import layout as L
 from railsim.contact.trace import _trace_point
 
+#: kinds of a region limit (:func:`_region_limit`): final, zero of the gap in a bracket, ridge
+_LIMIT, _ZERO, _RIDGE = 0, 1, 2
 
-@njit(cache=True)
+
+@njit(cache=True, inline="always")
+def _table_cell(n, y0, dy, y):
+    """Cell i and fraction u of y on a lateral table of n rows from y0 in steps dy, the first
+    steps of :func:`railsim.profiles.profile.table_eval` (u is outside [0, 1] off the grid).
+
+    Inlined by numba (no call, so no reference counts on the table), as is :func:`_table_at`.
+    The clamped cell is kept as a float, so that u does not wait for its conversion to an
+    integer and back (the same value: table_eval's u = t - i with i converted back exactly;
+    ``not f > 0.0`` also maps -0.0 and NaN to 0, as table_eval's integer i).
+    """
+    t = (y - y0) / dy
+    f = np.floor(t)
+    if not f > 0.0:
+        f = 0.0
+    elif f > n - 2:
+        f = float(n - 2)
+    return int(f), t - f
+
+
+@njit(cache=True, inline="always")
+def _table_at(data, y0, dy, y, i, u):
+    """:func:`railsim.profiles.profile.table_eval` at y from its cell i and fraction u
+    (:func:`_table_cell`): the same arithmetic and results, (z, dz, d2z, s)."""
+    if u < 0.0 or u > 1.0:  # extrapolation: linear in z with end slope
+        j = 0 if u < 0.0 else data.shape[0] - 1
+        yj = y0 + dy * j
+        return (data[j, 0] + data[j, 1] * (y - yj), data[j, 1], 0.0,
+                data[j, 3] + np.sqrt(1.0 + data[j, 1] ** 2) * (y - yj))
+    u2 = u * u
+    u3 = u2 * u
+    h00 = 2 * u3 - 3 * u2 + 1
+    h10 = u3 - 2 * u2 + u
+    h01 = -2 * u3 + 3 * u2
+    h11 = u3 - u2
+    z = h00 * data[i, 0] + h10 * dy * data[i, 1] + h01 * data[i + 1, 0] + h11 * dy * data[i + 1, 1]
+    dz = h00 * data[i, 1] + h10 * dy * data[i, 2] + h01 * data[i + 1, 1] + h11 * dy * data[i + 1, 2]
+    d2z = (1 - u) * data[i, 2] + u * data[i + 1, 2]
+    s = (1 - u) * data[i, 3] + u * data[i + 1, 3]
+    return z, dz, d2z, s
+
+
+@njit(cache=True, inline="always")
 def _gap(k, yw, wtab, wy0, wdy, rtab, ry0, rdy, rn, r0, dtc, hg, cy, cz,
          ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
     """Continuous vertical gap at wheel coordinate yw: :func:`railsim.contact.trace._gap_at`
-    with its two table interpolations (:func:`railsim.profiles.profile.table_eval`) and the
-    trace point (:func:`railsim.contact.trace._trace_point`) written out, the same arithmetic
-    and results. No call is left inside, so numba keeps no reference counts on the tables
-    around one: their atomic updates cost more than this arithmetic in the root searches that
-    call it in a loop (:func:`_zero_between`, the search's Brent minimisation)."""
+    with its two table interpolations (:func:`railsim.profiles.profile.table_eval`, here
+    :func:`_table_cell` and :func:`_table_at`, inlined) and the trace point
+    (:func:`railsim.contact.trace._trace_point`) written out, the same arithmetic and results.
+    No call is left inside, so numba keeps no reference counts on the tables around one: their
+    atomic updates cost more than this arithmetic in the root searches that call it in a loop
+    (:func:`_zero_between`, the search's Brent minimisation). It is itself inlined into its
+    callers (numba IR), which saves passing some forty arguments per evaluation."""
     sig = 1.0 if k == 0 else -1.0
-    # wheel table at yw: F, dF
-    nt = wtab.shape[0]
-    t = (yw - wy0) / wdy
-    i = int(np.floor(t))
-    if i < 0:
-        i = 0
-    elif i > nt - 2:
-        i = nt - 2
-    u = t - i
-    if u < 0.0 or u > 1.0:
-        j = 0 if u < 0.0 else nt - 1
-        yj = wy0 + wdy * j
-        F = wtab[j, 0] + wtab[j, 1] * (yw - yj)
-        dF = wtab[j, 1]
-    else:
-        u2 = u * u
-        u3 = u2 * u
-        h00 = 2 * u3 - 3 * u2 + 1
-        h10 = u3 - 2 * u2 + u
-        h01 = -2 * u3 + 3 * u2
-        h11 = u3 - u2
-        F = h00 * wtab[i, 0] + h10 * wdy * wtab[i, 1] + h01 * wtab[i + 1, 0] + h11 * wdy * wtab[i + 1, 1]
-        dF = h00 * wtab[i, 1] + h10 * wdy * wtab[i, 2] + h01 * wtab[i + 1, 1] + h11 * wdy * wtab[i + 1, 2]
+    i, u = _table_cell(wtab.shape[0], wy0, wdy, yw)
+    F, dF, d2F, sw = _table_at(wtab, wy0, wdy, yw, i, u)
     # px, py, pz, r = _trace_point(...), written out (px is not needed)
     uu = sig * (dtc + yw)
     r = r0 + F
@@ -68,30 +93,12 @@ def _gap(k, yw, wtab, wy0, wdy, rtab, ry0, rdy, rn, r0, dtc, hg, cy, cz,
     pz = cz + uu * az + r * (ct * b1z + st * b2z)
     eta = sig * py - hg
     # rail table at eta: height
-    nt = rtab.shape[0]
-    t = (eta - ry0) / rdy
-    i = int(np.floor(t))
-    if i < 0:
-        i = 0
-    elif i > nt - 2:
-        i = nt - 2
-    u = t - i
-    if u < 0.0 or u > 1.0:
-        j = 0 if u < 0.0 else nt - 1
-        yj = ry0 + rdy * j
-        zr = rtab[j, 0] + rtab[j, 1] * (eta - yj)
-    else:
-        u2 = u * u
-        u3 = u2 * u
-        h00 = 2 * u3 - 3 * u2 + 1
-        h10 = u3 - 2 * u2 + u
-        h01 = -2 * u3 + 3 * u2
-        h11 = u3 - u2
-        zr = h00 * rtab[i, 0] + h10 * rdy * rtab[i, 1] + h01 * rtab[i + 1, 0] + h11 * rdy * rtab[i + 1, 1]
+    i, u = _table_cell(rtab.shape[0], ry0, rdy, eta)
+    zr, dzr, d2zr, sr_ = _table_at(rtab, ry0, rdy, eta, i, u)
     return pz - zr
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _zero_between(k, ya, ga, yb, gb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
                   ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
     """Zero of the continuous vertical gap between ya (gap ga) and yb (gap gb) of opposite
@@ -121,7 +128,7 @@ def _zero_between(k, ya, ga, yb, gb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg
     return yc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _zero_pair(k, ya1, ga1, yb1, gb1, ya2, ga2, yb2, gb2, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy,
                cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
     """:func:`_zero_between` on two brackets at once (the two ends of a region): each search
@@ -273,10 +280,13 @@ def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, 
     """One end of slot c's region in direction dirn (-1: towards smaller y_w).
 
     Returns (y_w of the limit, vertical gap there, neighbour slot across a ridge or -1,
-    ST_EDGE when the scanned range ended first, zero, ya, ga, yb, gb): with ``zero`` True the
-    limit is the zero of the gap in the bracket (ya, ga), (yb, gb), for the caller to find
-    (:func:`_zero_between`, or :func:`_zero_pair` for both ends at once); y and the gap are
-    then 0.0."""
+    ST_EDGE when the scanned range ended first, kind, ya, ga, yb, gb). ``kind`` is
+    :data:`_LIMIT` when y and the gap are the limit, :data:`_ZERO` when the limit is the zero
+    of the gap in the bracket (ya, ga), (yb, gb), for the caller to find
+    (:func:`_zero_between`, or :func:`_zero_pair` for both ends at once), and :data:`_RIDGE`
+    when the gap stays negative up to the neighbour's minimum: the limit then comes from the
+    ridge between ya < yb (the two minima; :func:`_ridge_limit`). y, the gap (and ga, gb of a
+    ridge) are then 0.0."""
     yc = out[k, c, L.Y_W]
     gc = out[k, c, L.GAP_V]
     ylo_tab = wy0
@@ -320,25 +330,44 @@ def _region_limit(k, c, dirn, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, 
             if not known:
                 gprev = _gap(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
                              b1x, b1y, b1z, b2y, b2z, q)
-            return 0.0, 0.0, -1, 0, True, yprev, gprev, yj, gj
+            return 0.0, 0.0, -1, 0, _ZERO, yprev, gprev, yj, gj
         if outside:  # still penetrating beyond the rail table: the region runs off the rail
-            return yj, gj, -1, L.ST_EDGE, False, 0.0, 0.0, 0.0, 0.0
+            return yj, gj, -1, L.ST_EDGE, _LIMIT, 0.0, 0.0, 0.0, 0.0
         yprev = yj
         gprev = gj
         known = True
         j += step
+    if nb >= 0 and abs(ynb - yc) < 1e8:
+        a_, b_ = (ynb, yc) if dirn < 0.0 else (yc, ynb)
+        return 0.0, 0.0, nb, 0, _RIDGE, a_, 0.0, b_, 0.0
+    # end of the scanned range with the gap still negative
     if not known:
         gprev = _gap(k, yprev, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay, az,
                      b1x, b1y, b1z, b2y, b2z, q)
-    if nb >= 0 and abs(ynb - yc) < 1e8:
-        a_, b_ = (ynb, yc) if dirn < 0.0 else (yc, ynb)
-        yr, gr = _ridge_between(k, a_, b_, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+    return min(max(yprev, ylo_tab), yhi_tab), gprev, -1, L.ST_EDGE, _LIMIT, 0.0, 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def _ridge_limit(k, c, out, nb, ya, yb, memo, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
+                 ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
+    """The limit of slot c's region on its side towards the neighbour slot nb when
+    :func:`_region_limit` reported :data:`_RIDGE`: the ridge between the minima ya < yb
+    (:func:`_ridge_between`), or the zero before it when the coarse samples missed a positive
+    ridge.
+
+    ``memo`` is (ya, yb, y, gap) of the last ridge found in this wheel's regions: the
+    neighbour's region has the same ridge on its side towards c (the same minima), so it is
+    searched once. Returns the limit as :func:`_region_limit` does (y, gap, neighbour, kind,
+    ya, ga, yb, gb; no ST_EDGE), then the updated memo.
+    """
+    ma, mb, yr, gr = memo
+    if ya != ma or yb != mb:
+        yr, gr = _ridge_between(k, ya, yb, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz,
                                 ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
-        if gr >= 0.0:  # the coarse samples missed a positive ridge: the zero before it
-            return 0.0, 0.0, -1, 0, True, yc, gc, yr, gr
-        return yr, gr, nb, 0, False, 0.0, 0.0, 0.0, 0.0
-    # end of the scanned range with the gap still negative
-    return min(max(yprev, ylo_tab), yhi_tab), gprev, -1, L.ST_EDGE, False, 0.0, 0.0, 0.0, 0.0
+    memo = (ya, yb, yr, gr)
+    if gr >= 0.0:  # the coarse samples missed a positive ridge: the zero before it
+        return 0.0, 0.0, -1, _ZERO, out[k, c, L.Y_W], out[k, c, L.GAP_V], yr, gr, memo
+    return yr, gr, nb, _LIMIT, 0.0, 0.0, 0.0, 0.0, memo
 
 
 @njit(cache=True)
@@ -363,15 +392,26 @@ def regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt,
         ns = L.MAXS_REGION
     if ns < 3:
         ns = 3
+    memo = (np.nan, np.nan, 0.0, 0.0)  # the last ridge (_ridge_limit)
     for c in range(L.MAXC):
         if out[k, c, L.ACTIVE] == 0.0:
             continue
-        ylo_, rlo, nblo, e1, z1, a1, ga1, b1_, gb1 = _region_limit(
+        ylo_, rlo, nblo, e1, m1, a1, ga1, b1_, gb1 = _region_limit(
             k, c, -1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, rt, ry0, rdy, rn, r0, dtc, hg, cy,
             cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
-        yhi_, rhi, nbhi, e2, z2, a2, ga2, b2_, gb2 = _region_limit(
+        yhi_, rhi, nbhi, e2, m2, a2, ga2, b2_, gb2 = _region_limit(
             k, c, 1.0, out, work, ncoarse, y_first, h, wt, wy0, wdy, nw, rt, ry0, rdy, rn, r0, dtc, hg, cy,
             cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
+        if m1 == _RIDGE:
+            ylo_, rlo, nblo, m1, a1, ga1, b1_, gb1, memo = _ridge_limit(
+                k, c, out, nblo, a1, b1_, memo, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay,
+                az, b1x, b1y, b1z, b2y, b2z, q)
+        if m2 == _RIDGE:
+            yhi_, rhi, nbhi, m2, a2, ga2, b2_, gb2, memo = _ridge_limit(
+                k, c, out, nbhi, a2, b2_, memo, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy, cz, ax, ay,
+                az, b1x, b1y, b1z, b2y, b2z, q)
+        z1 = m1 == _ZERO
+        z2 = m2 == _ZERO
         if z1 and z2:
             ylo_, yhi_ = _zero_pair(k, a1, ga1, b1_, gb1, a2, ga2, b2_, gb2, wt, wy0, wdy, rt, ry0, rdy, rn, r0,
                                     dtc, hg, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y, b2z, q)
@@ -394,50 +434,19 @@ def regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt,
         R[0, L.RH_DREF] = 0.0
         dmax = 0.0
         imax = 1
-        # the samples in four passes (wheel table position, wheel point, rail table position,
-        # rail point), the same arithmetic as table_eval and a single loop: each pass has a short
-        # dependency chain per sample, so the processor overlaps many samples. Until the last
-        # pass, RG_GAP and RG_KRY hold a sample's table cell and fraction, RG_KWX and RG_KWY
-        # the wheel slope and second derivative.
+        # the samples in two passes (wheel points, then the rail below them): each pass has a
+        # shorter dependency chain per sample than both together, so the processor overlaps
+        # samples. Until the second pass, RG_KWX and RG_KWY hold the wheel slope and second
+        # derivative.
         nwt = wt.shape[0]
         for i in range(ns):
             row = i + 1
             yw = ylo_ + (yhi_ - ylo_) * i / (ns - 1)
-            t = (yw - wy0) / wdy
-            it = int(np.floor(t))
-            if it < 0:
-                it = 0
-            elif it > nwt - 2:
-                it = nwt - 2
-            R[row, L.RG_YW] = yw
-            R[row, L.RG_GAP] = it
-            R[row, L.RG_KRY] = t - it
-        for i in range(ns):
-            row = i + 1
-            yw = R[row, L.RG_YW]
-            it = int(R[row, L.RG_GAP])
-            u = R[row, L.RG_KRY]
-            # F, dF, d2F, sw = table_eval(wt, wy0, wdy, yw), written out
-            if u < 0.0 or u > 1.0:
-                j = 0 if u < 0.0 else nwt - 1
-                yj = wy0 + wdy * j
-                F = wt[j, 0] + wt[j, 1] * (yw - yj)
-                dF = wt[j, 1]
-                d2F = 0.0
-                sw = wt[j, 3] + np.sqrt(1.0 + wt[j, 1] ** 2) * (yw - yj)
-            else:
-                u2 = u * u
-                u3 = u2 * u
-                h00 = 2 * u3 - 3 * u2 + 1
-                h10 = u3 - 2 * u2 + u
-                h01 = -2 * u3 + 3 * u2
-                h11 = u3 - u2
-                F = h00 * wt[it, 0] + h10 * wdy * wt[it, 1] + h01 * wt[it + 1, 0] + h11 * wdy * wt[it + 1, 1]
-                dF = h00 * wt[it, 1] + h10 * wdy * wt[it, 2] + h01 * wt[it + 1, 1] + h11 * wdy * wt[it + 1, 2]
-                d2F = (1 - u) * wt[it, 2] + u * wt[it + 1, 2]
-                sw = (1 - u) * wt[it, 3] + u * wt[it + 1, 3]
+            it, u = _table_cell(nwt, wy0, wdy, yw)
+            F, dF, d2F, sw = _table_at(wt, wy0, wdy, yw, it, u)
             px, py, pz, r = _trace_point(sig, yw, F, dF, r0, dtc, cy, cz, ax, ay, az, b1x, b1y, b1z, b2y,
                                          b2z, q)
+            R[row, L.RG_YW] = yw
             R[row, L.RG_WX] = px
             R[row, L.RG_WY] = py
             R[row, L.RG_WZ] = pz
@@ -450,43 +459,13 @@ def regions(k, out, reg, nsamp, work, ncoarse, i0, stride, wt, wy0, wdy, nw, rt,
         nrt = rt.shape[0]
         for i in range(ns):
             row = i + 1
-            eta = sig * R[row, L.RG_WY] - hg
-            t = (eta - ry0) / rdy
-            it = int(np.floor(t))
-            if it < 0:
-                it = 0
-            elif it > nrt - 2:
-                it = nrt - 2
-            R[row, L.RG_GAP] = it
-            R[row, L.RG_KRY] = t - it
-        for i in range(ns):
-            row = i + 1
             pz = R[row, L.RG_WZ]
             r = R[row, L.RG_R]
             dF = R[row, L.RG_KWX]
             d2F = R[row, L.RG_KWY]
-            it = int(R[row, L.RG_GAP])
-            u = R[row, L.RG_KRY]
-            # zr, dzr, d2zr, sr_ = table_eval(rt, ry0, rdy, eta), written out
-            if u < 0.0 or u > 1.0:
-                eta = sig * R[row, L.RG_WY] - hg
-                j = 0 if u < 0.0 else nrt - 1
-                yj = ry0 + rdy * j
-                zr = rt[j, 0] + rt[j, 1] * (eta - yj)
-                dzr = rt[j, 1]
-                d2zr = 0.0
-                sr_ = rt[j, 3] + np.sqrt(1.0 + rt[j, 1] ** 2) * (eta - yj)
-            else:
-                u2 = u * u
-                u3 = u2 * u
-                h00 = 2 * u3 - 3 * u2 + 1
-                h10 = u3 - 2 * u2 + u
-                h01 = -2 * u3 + 3 * u2
-                h11 = u3 - u2
-                zr = h00 * rt[it, 0] + h10 * rdy * rt[it, 1] + h01 * rt[it + 1, 0] + h11 * rdy * rt[it + 1, 1]
-                dzr = h00 * rt[it, 1] + h10 * rdy * rt[it, 2] + h01 * rt[it + 1, 1] + h11 * rdy * rt[it + 1, 2]
-                d2zr = (1 - u) * rt[it, 2] + u * rt[it + 1, 2]
-                sr_ = (1 - u) * rt[it, 3] + u * rt[it + 1, 3]
+            eta = sig * R[row, L.RG_WY] - hg
+            it, u = _table_cell(nrt, ry0, rdy, eta)
+            zr, dzr, d2zr, sr_ = _table_at(rt, ry0, rdy, eta, it, u)
             cg = 1.0 / np.sqrt(1.0 + dzr * dzr)
             R[row, L.RG_RZ] = zr
             R[row, L.RG_RSL] = sig * dzr
