@@ -142,6 +142,26 @@ def execute(spec: RunSpec, out_dir: str, keep_mcap: bool, settle: float) -> dict
     return row
 
 
+def expected_simulated_time(case: Case) -> float:
+    """The simulated time a case will run for if nothing stops it early [s].
+
+    Its duration, or its distance at its speed, cut at the end of its track (as
+    :func:`railsim.simulate.run_case` stops it). The study sends the longest runs to the workers
+    first: the wall time of a run grows with its simulated time (a 10 km/h run of the seed-001
+    track simulates 43 s, a 60 km/h run 7 s), and longest-first keeps one worker from being
+    left with a long run while the others are done.
+    """
+    from railsim.simulate import default_start_station
+    from railsim.track.alignment import Alignment
+
+    sc = case.scenario
+    V = sc.speed.si
+    T = sc.duration if sc.duration is not None else sc.distance / V
+    s0 = sc.start_station if sc.start_station is not None else default_start_station(case.vehicle)
+    front = s0 + max(w.x for w in case.vehicle.wheelsets)
+    return min(T, (Alignment.from_config(case.track).length - 0.5 - front) / V)
+
+
 def _row_head(spec: RunSpec) -> dict:
     row = {"run": spec.index, "run_id": spec.run_id, "case_key": spec.key, "factor": spec.factor,
            "seed": spec.seed}
@@ -314,6 +334,8 @@ def run_study(study_path, out_dir, workers: int = 1, scheduler: str = "local", r
     failed = 0
     if todo:
         pool = _Pool(scheduler, workers)
+        # longest runs first (the table is written in run order whatever the order of completion)
+        todo = sorted(todo, key=lambda s: -expected_simulated_time(s.case))
         futs = [pool.submit(execute, s, str(out_dir), study.mcap, study.settle_m) for s in todo]
         interrupted = False
         try:
@@ -339,4 +361,4 @@ def run_study(study_path, out_dir, workers: int = 1, scheduler: str = "local", r
             "failed": failed, "status": status}
 
 
-__all__ = ["RunSpec", "execute", "expand", "plan", "read_table", "run_study", "write_table"]
+__all__ = ["RunSpec", "execute", "expand", "expected_simulated_time", "plan", "read_table", "run_study", "write_table"]

@@ -113,3 +113,19 @@ def test_an_override_path_that_does_not_exist_is_refused_before_any_run(tmp_path
     assert not (tmp_path / "out").exists()
     with pytest.raises(RailsimInputError, match="not found"):
         plan(_study(tmp_path, name="t", scenario="nowhere.yaml"))
+
+
+def test_expected_simulated_time_is_what_a_run_simulates(tmp_path):
+    """The longest-first order of a study rests on this estimate: for a run given a distance it is
+    that distance at the speed; for the seed-001 study's runs to the end of the track it is the
+    time the runs stopped at (35.08 s at 10 km/h, from a full R = 100 m run, its summary's
+    ``simulated_time``: leading wheelset at the end of the track)."""
+    from railsim.batch import expected_simulated_time
+
+    _, specs = plan(_study(tmp_path))
+    assert [expected_simulated_time(s.case) for s in specs] == pytest.approx([1.0 / (v / 3.6) for v in (50, 50, 60, 60)], rel=1e-12)
+    _, specs = plan(ROOT / "scenarios" / "seed001_study.yaml")
+    t = {(s.params["track"].split("_")[-1], s.params["speed.value"]): expected_simulated_time(s.case) for s in specs}
+    assert t[("R100.yaml", 10)] == pytest.approx(35.08, abs=0.01)
+    assert t[("R450.yaml", 10)] == pytest.approx(35.08, abs=0.01)
+    assert t[("R450.yaml", 60)] == pytest.approx(35.08 / 6, abs=0.01)
