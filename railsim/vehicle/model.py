@@ -214,6 +214,7 @@ class VehicleModel:
         self.bodies: list[BodyInfo] = []
         s0 = float(start_station)
         self.ws_rest = []
+        axle_z = {}  # each wheelset's axle height at rest, track frame at its station [m]
         for b in vehicle.bodies:
             s = s0 + b.cg[0]
             p, R = _track_pose(self.align, s)
@@ -244,6 +245,7 @@ class VehicleModel:
                 _, _, _, delta = hertz(A, B, mat.E_star, N)
                 drop += 0.5 * delta / max(math.cos(c[L.GAMMA]), 0.3)
             self.ws_rest.append((z, roll))
+            axle_z[w.name] = z - drop
             Rws = R @ np.array([[1, 0, 0], [0, math.cos(roll), -math.sin(roll)], [0, math.sin(roll), math.cos(roll)]])
             pos = p + R @ np.array([0.0, y0, z - drop])
             rr = 0.5 * (out[0, 0, L.R_ROLL] + out[1, 0, L.R_ROLL])
@@ -269,7 +271,15 @@ class VehicleModel:
                 continue
             A_, B_ = (self.by_name[n] for n in e.bodies)
             if e.type == "spring_damper":
-                P = self._vehicle_point(e.position, s0)
+                pe = e.position
+                ws = B_.name if B_.is_wheelset else A_.name if A_.is_wheelset else None
+                if ws is not None:
+                    # an element on a wheelset acts on its axle (below): its point is at the axle's
+                    # height at rest, so that it starts undeflected whatever the wheel radius (the
+                    # vehicle file draws it at the axle height of its own radius, e.g. 0.46 m, which
+                    # a radius override moves: 130 mm of primary spring otherwise at r0 = 0.33 m)
+                    pe = (pe[0], pe[1], axle_z[ws])
+                P = self._vehicle_point(pe, s0)
                 K = np.array(e.stiffness, float)
                 D = np.array(e.damping, float)
             else:  # bearing: at the wheelset centre

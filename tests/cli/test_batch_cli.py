@@ -75,7 +75,8 @@ def test_ctrl_c_leaves_a_readable_table_that_resume_completes(tmp_path):
     assert proc.returncode == 130, err.decode()
     assert b"--resume" in err
     rows = pq.read_table(table).to_pylist()  # consistent: written atomically after each run
-    assert 1 <= len(rows) < 4 and rows[0]["distance"] == 0.3
+    # the longest run goes to the worker first (batch.expected_simulated_time)
+    assert 1 <= len(rows) < 4 and rows[0]["distance"] == 4.2
     res = runner.invoke(app, ["batch", str(p), "-j", "1", "-o", str(out), "--resume"])
     assert res.exit_code == 0, res.output
     done = sum(r["status"] not in ("interrupted", "error") for r in rows)  # an interrupted run is run again

@@ -39,6 +39,22 @@ def test_static_wheel_loads_equal_weight_share(vehicle):
     assert_allclose(Q.sum(), m.total_mass * G_ACC, rtol=0.005)
 
 
+@pytest.mark.parametrize("radius", [0.46, 0.33, 0.45])
+def test_a_wheel_radius_override_starts_the_vehicle_undeflected_and_in_equilibrium(radius):
+    """The seed-001 study's wheel diameters (660-900 mm; the file's 920 mm draws its axleboxes at
+    0.46 m): every suspension element starts at its static position (its preload only) and the
+    wheel loads are the weight share, whatever the radius."""
+    veh = load_vehicle(WAGON)
+    veh = veh.model_copy(update={"wheelsets": [w.model_copy(update={"nominal_radius": radius})
+                                               for w in veh.wheelsets]})
+    m = VehicleModel(veh, load_track(ROOT / "tracks" / "straight.yaml"), 20.0, Contact(), start_station=15.0)
+    q, qt = m.coordinates()
+    m.evaluate(q, qt)
+    assert np.abs(m.suspension_deflections()).max() < 1e-9
+    Q = m.ws_state[:, [C.WS_QL, C.WS_QR]].ravel()
+    assert_allclose(Q, m.total_mass * G_ACC / Q.size, rtol=0.005)
+
+
 def _straight_run(V, offset, T, tmp_path):
     s = run_scenario(SCEN / "hunting_straight.yaml", tmp_path / f"h{V}.mcap",
                      [f"speed.value={V}", "speed.unit=m/s", f"duration={T}", f"initial_lateral_offset={offset}"])
