@@ -19,50 +19,11 @@ from numba import njit
 
 from railsim.contact import layout as L
 from railsim.contact.trace import _trace_point
+from railsim.profiles.profile import table_at as _table_at
+from railsim.profiles.profile import table_cell as _table_cell
 
 #: kinds of a region limit (:func:`_region_limit`): final, zero of the gap in a bracket, ridge
 _LIMIT, _ZERO, _RIDGE = 0, 1, 2
-
-
-@njit(cache=True, inline="always")
-def _table_cell(n, y0, dy, y):
-    """Cell i and fraction u of y on a lateral table of n rows from y0 in steps dy, the first
-    steps of :func:`railsim.profiles.profile.table_eval` (u is outside [0, 1] off the grid).
-
-    Inlined by numba (no call, so no reference counts on the table), as is :func:`_table_at`.
-    The clamped cell is kept as a float, so that u does not wait for its conversion to an
-    integer and back (the same value: table_eval's u = t - i with i converted back exactly;
-    ``not f > 0.0`` also maps -0.0 and NaN to 0, as table_eval's integer i).
-    """
-    t = (y - y0) / dy
-    f = np.floor(t)
-    if not f > 0.0:
-        f = 0.0
-    elif f > n - 2:
-        f = float(n - 2)
-    return int(f), t - f
-
-
-@njit(cache=True, inline="always")
-def _table_at(data, y0, dy, y, i, u):
-    """:func:`railsim.profiles.profile.table_eval` at y from its cell i and fraction u
-    (:func:`_table_cell`): the same arithmetic and results, (z, dz, d2z, s)."""
-    if u < 0.0 or u > 1.0:  # extrapolation: linear in z with end slope
-        j = 0 if u < 0.0 else data.shape[0] - 1
-        yj = y0 + dy * j
-        return (data[j, 0] + data[j, 1] * (y - yj), data[j, 1], 0.0,
-                data[j, 3] + np.sqrt(1.0 + data[j, 1] ** 2) * (y - yj))
-    u2 = u * u
-    u3 = u2 * u
-    h00 = 2 * u3 - 3 * u2 + 1
-    h10 = u3 - 2 * u2 + u
-    h01 = -2 * u3 + 3 * u2
-    h11 = u3 - u2
-    z = h00 * data[i, 0] + h10 * dy * data[i, 1] + h01 * data[i + 1, 0] + h11 * dy * data[i + 1, 1]
-    dz = h00 * data[i, 1] + h10 * dy * data[i, 2] + h01 * data[i + 1, 1] + h11 * dy * data[i + 1, 2]
-    d2z = (1 - u) * data[i, 2] + u * data[i + 1, 2]
-    s = (1 - u) * data[i, 3] + u * data[i + 1, 3]
-    return z, dz, d2z, s
 
 
 @njit(cache=True, inline="always")
@@ -70,7 +31,7 @@ def _gap(k, yw, wtab, wy0, wdy, rtab, ry0, rdy, rn, r0, dtc, hg, cy, cz,
          ax, ay, az, b1x, b1y, b1z, b2y, b2z, q):
     """Continuous vertical gap at wheel coordinate yw: :func:`railsim.contact.trace._gap_at`
     with its two table interpolations (:func:`railsim.profiles.profile.table_eval`, here
-    :func:`_table_cell` and :func:`_table_at`, inlined) and the trace point
+    :func:`railsim.profiles.profile.table_cell` and ``table_at``, inlined) and the trace point
     (:func:`railsim.contact.trace._trace_point`) written out, the same arithmetic and results.
     No call is left inside, so numba keeps no reference counts on the tables around one: their
     atomic updates cost more than this arithmetic in the root searches that call it in a loop

@@ -70,6 +70,45 @@ class LateralTable:
         return out
 
 
+@njit(cache=True, inline="always")
+def table_cell(n, y0, dy, y):
+    """Cell i and fraction u of y on a lateral table of n rows from y0 [m] in steps dy [m]: the
+    first half of :func:`table_eval` (u lies outside [0, 1] off the grid).
+
+    Inlined by numba (no call, so no reference counts on the table in the loops of the contact
+    kernels), as is :func:`table_at`. The clamped cell is kept as a float, so that u does not
+    wait for its conversion to an integer and back (``not f > 0.0`` also maps -0.0 and NaN to 0).
+    """
+    t = (y - y0) / dy
+    f = np.floor(t)
+    if not f > 0.0:
+        f = 0.0
+    elif f > n - 2:
+        f = float(n - 2)
+    return int(f), t - f
+
+
+@njit(cache=True, inline="always")
+def table_at(data, y0, dy, y, i, u):
+    """:func:`table_eval` at y from its cell i and fraction u (:func:`table_cell`): (z, dz, d2z, s)."""
+    if u < 0.0 or u > 1.0:  # extrapolation: linear in z with end slope
+        j = 0 if u < 0.0 else data.shape[0] - 1
+        yj = y0 + dy * j
+        return (data[j, 0] + data[j, 1] * (y - yj), data[j, 1], 0.0,
+                data[j, 3] + np.sqrt(1.0 + data[j, 1] ** 2) * (y - yj))
+    u2 = u * u
+    u3 = u2 * u
+    h00 = 2 * u3 - 3 * u2 + 1
+    h10 = u3 - 2 * u2 + u
+    h01 = -2 * u3 + 3 * u2
+    h11 = u3 - u2
+    z = h00 * data[i, 0] + h10 * dy * data[i, 1] + h01 * data[i + 1, 0] + h11 * dy * data[i + 1, 1]
+    dz = h00 * data[i, 1] + h10 * dy * data[i, 2] + h01 * data[i + 1, 1] + h11 * dy * data[i + 1, 2]
+    d2z = (1 - u) * data[i, 2] + u * data[i + 1, 2]
+    s = (1 - u) * data[i, 3] + u * data[i + 1, 3]
+    return z, dz, d2z, s
+
+
 @njit(cache=True)
 def table_eval(data, y0, dy, y):
     """Interpolate a lateral table at ``y`` [m].
@@ -83,30 +122,8 @@ def table_eval(data, y0, dy, y):
     tuple of float
         ``(z, dz, d2z, s)`` in [m], [-], [1/m], [m].
     """
-    n = data.shape[0]
-    t = (y - y0) / dy
-    i = int(np.floor(t))
-    if i < 0:
-        i = 0
-    elif i > n - 2:
-        i = n - 2
-    u = t - i
-    if u < 0.0 or u > 1.0:  # extrapolation: linear in z with end slope
-        j = 0 if u < 0.0 else n - 1
-        yj = y0 + dy * j
-        z = data[j, 0] + data[j, 1] * (y - yj)
-        return z, data[j, 1], 0.0, data[j, 3] + np.sqrt(1.0 + data[j, 1] ** 2) * (y - yj)
-    u2 = u * u
-    u3 = u2 * u
-    h00 = 2 * u3 - 3 * u2 + 1
-    h10 = u3 - 2 * u2 + u
-    h01 = -2 * u3 + 3 * u2
-    h11 = u3 - u2
-    z = h00 * data[i, 0] + h10 * dy * data[i, 1] + h01 * data[i + 1, 0] + h11 * dy * data[i + 1, 1]
-    dz = h00 * data[i, 1] + h10 * dy * data[i, 2] + h01 * data[i + 1, 1] + h11 * dy * data[i + 1, 2]
-    d2z = (1 - u) * data[i, 2] + u * data[i + 1, 2]
-    s = (1 - u) * data[i, 3] + u * data[i + 1, 3]
-    return z, dz, d2z, s
+    i, u = table_cell(data.shape[0], y0, dy, y)
+    return table_at(data, y0, dy, y, i, u)
 
 
 def _rotate(y, z, angle):
