@@ -55,6 +55,18 @@ def test_a_wheel_radius_override_starts_the_vehicle_undeflected_and_in_equilibri
     assert_allclose(Q, m.total_mass * G_ACC / Q.size, rtol=0.005)
 
 
+def test_the_seed001_study_base_point_runs_with_its_suspension_at_rest(tmp_path):
+    """scenarios/seed001_study.yaml's base point (10 km/h, mu = 0.1, d0 = 660 mm, implicit): the run
+    goes on past its start (it once stopped at t = 0 with 130 mm in every primary spring) and no
+    element leaves 1 % of its range over the first 0.3 m."""
+    s = run_scenario(SCEN / "seed001_R450.yaml", tmp_path / "base.mcap",
+                     ["speed.value=10", "contact.friction=0.1", "vehicle.wheelsets.*.nominal_radius=0.33",
+                      "distance=0.3"])
+    assert s["stop_reason"] == "completed", s["stop_message"]
+    assert s["solver_method"] == "implicit"
+    assert s["suspension_peak_ratio"] < 0.01
+
+
 def _straight_run(V, offset, T, tmp_path):
     s = run_scenario(SCEN / "hunting_straight.yaml", tmp_path / f"h{V}.mcap",
                      [f"speed.value={V}", "speed.unit=m/s", f"duration={T}", f"initial_lateral_offset={offset}"])
