@@ -145,21 +145,16 @@ def execute(spec: RunSpec, out_dir: str, keep_mcap: bool, settle: float) -> dict
 def expected_simulated_time(case: Case) -> float:
     """The simulated time a case will run for if nothing stops it early [s].
 
-    Its duration, or its distance at its speed, cut at the end of its track (as
-    :func:`railsim.simulate.run_case` stops it). The study sends the longest runs to the workers
-    first: the wall time of a run grows with its simulated time (a 10 km/h run of the seed-001
-    track simulates 43 s, a 60 km/h run 7 s), and longest-first keeps one worker from being
-    left with a long run while the others are done.
+    Its duration, or its distance at its speed, cut at the end of its track
+    (:func:`railsim.simulate.run_span`, as :func:`railsim.simulate.run_case` stops it). The
+    study sends the longest runs to the workers first: a run's wall time grows with its
+    simulated time (a 10 km/h run of the seed-001 track simulates 35 s, a 60 km/h run 6 s), and
+    longest-first keeps one worker from being left with a long run while the others are done.
     """
-    from railsim.simulate import default_start_station
-    from railsim.track.alignment import Alignment
+    from railsim.simulate import run_span
 
-    sc = case.scenario
-    V = sc.speed.si
-    T = sc.duration if sc.duration is not None else sc.distance / V
-    s0 = sc.start_station if sc.start_station is not None else default_start_station(case.vehicle)
-    front = s0 + max(w.x for w in case.vehicle.wheelsets)
-    return min(T, (Alignment.from_config(case.track).length - 0.5 - front) / V)
+    _, _, _, T, T_track = run_span(case)
+    return min(T, T_track)
 
 
 def _row_head(spec: RunSpec) -> dict:

@@ -150,6 +150,25 @@ def check_output(out_path, case, force: bool = False) -> Path:
     return out_path
 
 
+def run_span(case) -> tuple[float, float, float, float, float]:
+    """Where and how long a case runs: ``s0, length, front, T, T_track``.
+
+    The start station of the vehicle's reference ``s0`` [m], the track's length [m], the station of
+    the leading wheelset at the start ``front`` [m], the asked simulated time ``T`` [s] (the
+    duration, or the distance at the speed) and the time at which the leading wheelset reaches
+    0.5 m before the end of the track ``T_track`` [s]; a run stops at the smaller of the two.
+    """
+    from railsim.track.alignment import Alignment
+
+    sc, veh = case.scenario, case.vehicle
+    V = sc.speed.si
+    s0 = sc.start_station if sc.start_station is not None else default_start_station(veh)
+    length = Alignment.from_config(case.track).length
+    front = s0 + max(w.x for w in veh.wheelsets)
+    T = sc.duration if sc.duration is not None else sc.distance / V
+    return s0, length, front, T, (length - 0.5 - front) / V
+
+
 def run_case(case, out_path=None, progress=None, floor=False, force=False) -> dict:
     """Run one resolved case (:class:`railsim.case.Case`); stream results to MCAP; return the summary.
 
@@ -167,16 +186,10 @@ def run_case(case, out_path=None, progress=None, floor=False, force=False) -> di
     path, vpath = case.scenario_file, case.vehicle_file
     data = sc.model_dump(mode="json")
     V = sc.speed.si
-    s0 = sc.start_station if sc.start_station is not None else default_start_station(veh)
-    from railsim.track.alignment import Alignment
-
-    length = Alignment.from_config(trk).length
-    front = s0 + max(w.x for w in veh.wheelsets)
+    s0, length, front, T, T_track = run_span(case)
     if s0 + min(w.x for w in veh.wheelsets) < 0 or front > length:
         raise RailsimInputError(f"the vehicle does not fit on the track at start station {s0:.2f} m "
                                 f"(track length {length:.1f} m)", file=str(path), field="start_station")
-    T = sc.duration if sc.duration is not None else sc.distance / V
-    T_track = (length - 0.5 - front) / V
     try:
         model = VehicleModel(veh, trk, V, sc.contact, s0, sc.initial_lateral_offset, floor=floor)
     except RailsimInputError as exc:  # a ValueError too: pass it on with its own file and field
