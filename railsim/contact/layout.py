@@ -49,7 +49,11 @@ NSTRIP = 39  #: number of patch strips of this contact in the strip array (0: el
 AMAX = 40  #: largest strip half-length [m]
 B1 = 41  #: lateral extent from the longest strip to the patch edge towards smaller y_w [m]
 B2 = 42  #: lateral extent from the longest strip to the patch edge towards larger y_w [m]
-NF = 43  #: number of fields
+#: approach [m] this contact hands over to its wheel's other contacts as it merges into one of
+#: them (set by the search; 0 unless it is about to merge): Hertz and Hunt-Crossley take the
+#: approach ``DELTA - DELTA_RED`` (:func:`railsim.contact.search.shared_overlap`)
+DELTA_RED = 43
+NF = 44  #: number of fields
 
 FIELD_NAMES = {
     ACTIVE: "active", Y_W: "y_wheel", Y_R: "y_rail", S_W: "s_wheel", S_R: "s_rail", X: "x", Y: "y",
@@ -58,7 +62,7 @@ FIELD_NAMES = {
     NZ: "n_z", T1X: "t1_x", T1Y: "t1_y", T1Z: "t1_z", T2X: "t2_x", T2Y: "t2_y", T2Z: "t2_z",
     RX: "r_x", RY: "r_y", RZ: "r_z", GAP_V: "gap_vertical", FN: "normal_force", A: "a", B: "b",
     PMAX: "p_max", XI: "xi", ETA: "eta", PHI: "phi", FX: "Fx", FY: "Fy", MZ: "Mz",
-    NSTRIP: "n_strips", AMAX: "a_max", B1: "b1", B2: "b2",
+    NSTRIP: "n_strips", AMAX: "a_max", B1: "b1", B2: "b2", DELTA_RED: "merging_approach",
 }
 
 # status bits returned by the search

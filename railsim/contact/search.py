@@ -41,6 +41,8 @@ from railsim.contact.region import regions as _regions
 from railsim.contact.trace import _rail_lin, _trace_point
 from railsim.profiles.profile import table_eval
 
+assert L.MAXC == 3  # shared_overlap keeps the slots in a 3-tuple
+
 # geometry parameter vector gp (see WheelsetGeometry): every scalar the search needs, so a
 # wheelset's geometry is three arrays (wheel tables, rail tables, gp)
 P_R0 = 0  # nominal radius left, right [m] (indices 0, 1)
@@ -142,6 +144,65 @@ def _brent_min(k, a, x0, b, tol, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy
                 if fn <= fx + 1e-15:
                     x, fx = xn, fn
     return x, fx
+
+
+#: ridge heights (above the search's limit, in prominences) over which a contact that is about to
+#: merge into its neighbour hands its load over (:func:`shared_overlap`)
+SHARE_BAND = 5.0
+
+
+@njit(cache=True)
+def shared_overlap(k, out, work, prom):
+    """Approach each active contact of wheel k hands to its neighbours before it merges: ``DELTA_RED`` [m].
+
+    Two gap minima are separate contacts while the ridge between them rises at least ``prom``
+    above the shallower one (the search's test, on the coarse vertical gaps in ``work``). On a
+    nearly conformal tread the ridge can lie deep inside the overlap, so the second minimum
+    comes and goes with almost the penetration of the first, and two Hertz contacts make the
+    wheel load jump: 20-27 % of the static wheel load at every split and merge on the seed-001
+    R = 100 m curve (46 + 21 kN with the second contact, 54 kN without). With the ridge height
+    above the limit ``q_i = ridge - g_i - prom`` (``q_i >= 0`` while the pair is separate), a
+    contact within ``Q = SHARE_BAND prom`` of merging fades out:
+
+        s_ij = clip(1 - q_i / Q, 0, 1),  w_ij = q_j / (q_i + q_j),
+        DELTA_RED_i = delta_i min(1, sum over the other contacts j of s_ij w_ij)
+
+    so a contact carries nothing when it merges (``q_i -> 0``: ``s = w = 1``), its neighbour
+    (``w_ji -> 0``) keeps its whole approach and goes on alone, and two contacts that pass
+    each other in depth share the fade evenly. Contacts whose ridge stands more than ``Q``
+    above the limit are untouched: the tread and flange contacts of ordinary two-point
+    contact, and joined overlaps whose minima are well apart (flange root and flank). The
+    band is a choice (the papers treat each Hertz contact on its own): wide enough that the
+    fade is no stiffer than the contact itself (``delta ~ 50 um``, ``Q = 10 um``), narrow
+    enough to leave the separate contacts alone. The non-Hertzian models make their own
+    patches continuous where overlaps join (:mod:`railsim.contact.patch`) and ignore it.
+
+    On entry ``DELTA_RED`` holds each slot's index in the coarse scan; on return the
+    reduction (0.0 for inactive slots).
+    """
+    js = (int(out[k, 0, L.DELTA_RED]), int(out[k, 1, L.DELTA_RED]), int(out[k, 2, L.DELTA_RED]))  # MAXC = 3
+    band = SHARE_BAND * prom
+    for c in range(L.MAXC):
+        if out[k, c, L.ACTIVE] == 0.0:
+            out[k, c, L.DELTA_RED] = 0.0
+            continue
+        f = 0.0
+        for c2 in range(L.MAXC):
+            if c2 == c or out[k, c2, L.ACTIVE] == 0.0:
+                continue
+            ja, jb = js[c], js[c2]
+            lo, hi = (ja, jb) if ja < jb else (jb, ja)
+            ridge = -1e9
+            for m in range(lo, hi + 1):
+                if work[m] > ridge:
+                    ridge = work[m]
+            qi = max(ridge - work[ja] - prom, 0.0)
+            if qi >= band:
+                continue
+            qj = max(ridge - work[jb] - prom, 0.0)
+            den = qi + qj
+            f += (1.0 - qi / band) * (qj / den if den > 0.0 else 0.5)
+        out[k, c, L.DELTA_RED] = out[k, c, L.DELTA] * min(f, 1.0)
 
 
 @njit(cache=True)
@@ -329,6 +390,7 @@ def search_wheelset(pose, wtab, rtab, params, out, reg, nsamp, work):
         yhi = wy0k + wdyk * (nw - 1)
         for c in range(nfound):
             j = int(out[k, c, L.GAP_V])
+            out[k, c, L.DELTA_RED] = j  # the coarse index, until shared_overlap below
             if (j == 0 and i_lo > 0) or (j == ncoarse - 1 and i_hi < nw - 1):
                 status |= L.ST_EDGE  # the minimum sits at the end of the scanned range
             h = wdyk * stride
@@ -400,6 +462,7 @@ def search_wheelset(pose, wtab, rtab, params, out, reg, nsamp, work):
             if out[k, c, L.GAP] >= 0.0:
                 for f in range(L.NF):
                     out[k, c, f] = 0.0
+        shared_overlap(k, out, work, prom)
         if not any_active:
             status |= L.ST_LIFT_LEFT if k == 0 else L.ST_LIFT_RIGHT
         elif nsamp > 0:

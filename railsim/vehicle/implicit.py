@@ -228,17 +228,27 @@ class EventSwitchingSolver:
     def contact_event(self):
         """Have the contacts (of the kernel's last call) jumped since they were remembered?
 
-        An event: a contact point moving along the wheel profile by more than ``jump_tol``; a
-        wheel's total normal force or its largest contact force changing by more than
-        ``load_jump`` of the static wheel load (two contacts merging, a loaded contact
-        vanishing); a contact carrying more than ``appear_load`` of it appearing or vanishing.
-        A contact appearing or vanishing at zero penetration is no event: its force is
-        continuous (Hertz: delta^1.5), which the implicit integrator handles.
+        An event: a contact point jumping along the wheel profile by more than ``jump_tol`` (a
+        contact of the wheel's state with fewer contacts that has none of the other state
+        within ``jump_tol``: contacts are matched by position, not by slot, so two contacts
+        that trade slots when they pass each other in depth are no event); a wheel's total
+        normal force or its largest contact force changing by more than ``load_jump`` of the
+        static wheel load (two contacts merging, a loaded contact vanishing); a contact
+        carrying more than ``appear_load`` of it appearing or vanishing. A contact appearing or
+        vanishing at zero load is no event: its force is continuous (Hertz: delta^1.5; a
+        contact that splits off a shared overlap, :func:`railsim.contact.search.shared_overlap`),
+        which the implicit integrator handles.
         """
         c = self.model.contacts
         act = c[:, :, :, L.ACTIVE] != 0.0
-        both = act & self._act
-        if np.any(np.abs(c[:, :, :, L.Y_W] - self._yw)[both] > self.jump_tol):
+        yw = c[:, :, :, L.Y_W]
+        d = np.abs(yw[:, :, :, None] - self._yw[:, :, None, :])
+        d[~(act[:, :, :, None] & self._act[:, :, None, :])] = np.inf
+        n_new, n_old = act.sum(axis=2), self._act.sum(axis=2)
+        far_new = act & (d.min(axis=3) > self.jump_tol)  # new contacts with no old one near
+        far_old = self._act & (d.min(axis=2) > self.jump_tol)
+        far = np.where((n_new <= n_old)[:, :, None], far_new, far_old)
+        if np.any(far & (np.minimum(n_new, n_old) > 0)[:, :, None]):
             return True
         fn = np.where(act, c[:, :, :, L.FN], 0.0)
         if np.any(np.abs(fn.sum(axis=2) - self._fn.sum(axis=2)) > self.load_tol) or \
@@ -246,7 +256,6 @@ class EventSwitchingSolver:
             return True
         # a contact appearing or vanishing with a load (not at zero penetration): the smallest
         # contact load of the wheel in its state with more contacts
-        n_new, n_old = act.sum(axis=2), self._act.sum(axis=2)
         changed = n_new != n_old
         if not np.any(changed):
             return False

@@ -100,7 +100,13 @@ def test_bad_stall_settings_are_one_line(tmp_path, override, words):
 @pytest.mark.parametrize("method", ["RK44", "implicit"])
 def test_a_step_that_does_not_end_is_stopped_from_within(tmp_path, monkeypatch, method):
     """A step that does not end (the kernel sleeps 20 ms per call) is stopped by the check every 64
-    right-hand sides: the solver is left with an exception, the run keeps the reason ``stalled``."""
+    right-hand sides: the solver is left with an exception, the run keeps the reason ``stalled``.
+    The implicit method's steps take a few right-hand sides each, so they end; here the guard
+    stops it where the implicit method restarts after the RK44 phase of a contact event (initial
+    accelerations and a 25-call Jacobian, over a second with the sleeping kernel, at the
+    restart's time: no progress over the window). Which of the two catches it depends on where
+    the events fall (before merging contacts handed their load over,
+    :func:`railsim.contact.search.shared_overlap`, an RK44 phase ran into the slow calls)."""
     import railsim.vehicle.coupling as C
     from railsim.simulate import run_scenario
 
@@ -119,6 +125,9 @@ def test_a_step_that_does_not_end_is_stopped_from_within(tmp_path, monkeypatch, 
     s = run_scenario(SCEN, out, ["start_station=95", "distance=null", "duration=0.5", f"solver.method={method}",
                                  "stop.stall.window=0.01", "stop.stall.min_progress=1e-9"])
     assert s["stop_reason"] == "stalled", s["stop_message"]
-    assert "wall without ending" in s["stop_message"]
+    if method == "RK44":
+        assert "wall without ending" in s["stop_message"]
+    else:
+        assert "advanced 0 s" in s["stop_message"] and "s; solver.method implicit)" in s["stop_message"]
     run = read_run(out)
     assert not run.truncated and run.stop_reason == "stalled" and run.n_steps >= 1

@@ -116,9 +116,12 @@ def test_tread_split_and_merge(geo):
     # the curved patch is continuous along the whole sweep
     J, med = jumps(F["curved_patch"])
     assert J.max() < 0.5 * med
-    # the Hertz point model jumps at both events
+    # the Hertz point model: the new contact starts at zero load, and the merging one hands its
+    # approach over before it goes (railsim.contact.search.shared_overlap); what is left at the
+    # merge is a kink, not a jump: its J falls with the step (test_hertz_merge_is_a_kink)
     J, med = jumps(F["hertz"])
-    assert at_event(J, i_split) > 20 * med and at_event(J, i_merge) > 20 * med
+    assert at_event(J, i_split) < 0.5 * med and at_event(J, i_merge) < 2 * med
+    assert abs(change(F["hertz"], i_split)) < 0.02 and abs(change(F["hertz"], i_merge)) < 0.02
     # Kik-Piotrowski jumps: up at the split (two independent patches), down at the merge
     J, med = jumps(F["kik_piotrowski"])
     assert at_event(J, i_split) > 20 * med and at_event(J, i_merge) > 20 * med
@@ -134,7 +137,7 @@ def test_flange_root_emerging_on_the_flank(geo):
     J, med = jumps(F["curved_patch"])
     assert J.max() < 0.5 * med
     J, med = jumps(F["hertz"])
-    assert at_event(J, i) > 5 * med
+    assert J.max() < 0.5 * med
     # Kik-Piotrowski: continuous at the split itself (reference depth of the deeper neighbour); its
     # second patch appears later with a steep (square-root) onset, not asserted
     J, med = jumps(F["kik_piotrowski"])
@@ -153,3 +156,32 @@ def test_flange_root_separate_then_joined(geo):
     for m in MODELS:
         J, med = jumps(F[m])
         assert J.max() < 0.5 * med, m
+
+
+def test_hertz_merge_is_a_kink(geo):
+    """Where the tread's second contact merges, the Hertz force has a kink, no jump: J (a second
+    difference) scales with the step at a kink (halves with it) and with its square where the
+    force is smooth, while J of a jump of size s stays s (ratio 1); the same holds for the
+    largest step |dF| itself. Halving the step must at least nearly halve both (ratio below
+    0.65). The fade is steep, not sudden: its largest step is about 3 times the sweep's
+    median step at 5 um."""
+    ys, F, nact, joined, ev = sweep(geo, "tread")
+    i_merge = ev[1]
+    y_ref, dz, _, _ = SWEEPS["tread"]
+    z, roll, _ = geo.rest(y_ref)
+    mp = model_params(MAT, 0.3, "hertz", "kalker_linear")
+    Jm, dm = [], []
+    for h in (STEP, STEP / 2):
+        yy = ys[i_merge] + h * np.arange(-8, 10)
+        Fh = np.zeros((len(yy), 2))
+        n = np.zeros(len(yy), int)
+        for i, y in enumerate(yy):
+            o, _, _, _ = geo.evaluate(y, z - dz, roll, 0.0, mp=mp)
+            a = o[0, :, L.ACTIVE] > 0
+            n[i] = a.sum()
+            Fh[i] = [(o[0, a, L.FN] * o[0, a, L.NY]).sum(), (o[0, a, L.FN] * o[0, a, L.NZ]).sum()]
+        assert n[0] == 2 and n[-1] == 1  # the merge is inside the window
+        J, _ = jumps(Fh)
+        Jm.append(J.max())
+        dm.append(np.linalg.norm(np.diff(Fh, axis=0), axis=1).max())
+    assert Jm[1] / Jm[0] < 0.65 and dm[1] / dm[0] < 0.65, (Jm, dm)

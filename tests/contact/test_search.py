@@ -188,6 +188,61 @@ def test_two_point_contact_tread_and_flange(s1002_60e1):
     assert abs(left[0, L.Y_W] - left[1, L.Y_W]) > 0.005
     assert max(left[:, L.GAMMA]) > np.radians(15) and min(left[:, L.GAMMA]) < np.radians(10)
     assert out[1, 0, L.ACTIVE] == 1.0 and out[1, 1, L.ACTIVE] == 0.0
+    # two separate contacts (the ridge between them stands clear of the rail): each keeps its
+    # whole approach for Hertz
+    assert np.all(left[:, L.DELTA_RED] == 0.0) and out[1, 0, L.DELTA_RED] == 0.0
+
+
+def _pair_rows(g1, g2, ridge, d1, d2):
+    """Contact rows of one wheel with two active slots at coarse indices 2 and 6 (coarse vertical
+    gaps g1, g2, the ridge between them at index 4) and approaches d1, d2 [m]; the scan in ``work``."""
+    out = np.zeros((2, L.MAXC, L.NF))
+    work = np.full(9, 1e-3)
+    work[[1, 3]] = g1 + 0.5 * (ridge - g1)
+    work[[5, 7]] = g2 + 0.5 * (ridge - g2)
+    work[2], work[4], work[6] = g1, ridge, g2
+    for c, (j, d) in enumerate(((2, d1), (6, d2))):
+        out[0, c, L.ACTIVE] = 1.0
+        out[0, c, L.DELTA] = d
+        out[0, c, L.DELTA_RED] = j  # the coarse index, as the search leaves it
+    return out, work
+
+
+@pytest.mark.parametrize("ridge_um", [-40.0, -20.0, 0.0, 20.0])
+def test_shared_overlap_limits(ridge_um):
+    """railsim.contact.search.shared_overlap in its limit cases (prominence p = 2 um, band
+    Q = 5 p): a contact whose ridge is at the search's limit (q = 0) hands over all of its
+    approach and its neighbour keeps all of its; ridges above the band leave both untouched; two
+    contacts of equal depth share the fade evenly; and the reduction never exceeds the approach."""
+    from railsim.contact.search import SHARE_BAND, shared_overlap
+
+    p = 2e-6
+    Q = SHARE_BAND * p
+    r = ridge_um * 1e-6
+    # the shallower contact at the limit: q2 = r - g2 - p = 0
+    g1, g2 = r - 30e-6, r - p
+    out, work = _pair_rows(g1, g2, r, 45e-6, 12e-6)
+    shared_overlap(0, out, work, p)
+    assert out[0, 0, L.DELTA_RED] == 0.0
+    assert_allclose(out[0, 1, L.DELTA_RED], 12e-6, rtol=1e-12)
+    # both ridges above the band: untouched
+    out, work = _pair_rows(r - Q - p - 1e-7, r - Q - p - 5e-6, r, 45e-6, 12e-6)
+    shared_overlap(0, out, work, p)
+    assert out[0, 0, L.DELTA_RED] == 0.0 and out[0, 1, L.DELTA_RED] == 0.0
+    # equal depths, q = Q / 2 on both sides: each hands over (1 - 1/2) * 1/2 of its approach
+    g = r - p - 0.5 * Q
+    out, work = _pair_rows(g, g, r, 30e-6, 20e-6)
+    shared_overlap(0, out, work, p)
+    assert_allclose(out[0, :2, L.DELTA_RED], [0.25 * 30e-6, 0.25 * 20e-6], rtol=1e-12)
+    # continuity as the shallower contact approaches the limit: its reduction tends to its
+    # approach, the deeper one's to 0
+    for eps in (1e-7, 1e-8, 1e-9):
+        out, work = _pair_rows(r - 30e-6, r - p - eps, r, 45e-6, 12e-6)
+        shared_overlap(0, out, work, p)
+        assert out[0, 0, L.DELTA_RED] < 45e-6 * eps / 28e-6
+        assert 12e-6 - out[0, 1, L.DELTA_RED] < 12e-6 * 2 * eps / Q
+    # an inactive slot gets 0
+    assert out[0, 2, L.DELTA_RED] == 0.0 and np.all(out[1, :, L.DELTA_RED] == 0.0)
 
 
 def test_lift_off_and_nan_status(s1002_60e1):

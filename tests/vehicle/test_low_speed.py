@@ -82,16 +82,27 @@ def test_contact_jacobian_is_the_linear_creep_damping():
         assert 1.2e4 < D[4, 4] / m.cfg.wheelsets[w].inertia[1] < 2.5e4
 
 
-def test_implicit_matches_rk44_through_contact_events(tmp_path):
-    """Seed 001, R = 450 m, 10 km/h, into the transition: the leading wheelsets pass contact
-    jumps and merges (38 kN wheel-load jumps) at 3.3-4.6 s. The implicit run hands them to RK44,
-    follows the RK44 run within 1 % (measured: 0.09 % on the leading bogie, 0.5 % on the trailing
-    bogie's sub-micron motion, as far as RK44 at half its step is from RK44) with a ninth of the
-    kernel calls."""
+def test_implicit_matches_rk44_through_contact_events(tmp_path, monkeypatch):
+    """Seed 001, R = 450 m, 10 km/h, into the transition: the leading wheelsets' tread contacts
+    split and merge at 3.3-4.6 s. Since a merging Hertz contact hands its load over
+    (:func:`railsim.contact.search.shared_overlap`) the wheel loads no longer jump there (38 kN
+    before), and the implicit run meets no event at the default criterion (10 % of the static
+    wheel load). With the criterion at 2 % those load changes are events: the implicit run hands
+    them to RK44, follows the RK44 run within 1 % (measured: 0.09 % on the leading bogie, 0.5 % on
+    the trailing bogie's sub-micron motion, as far as RK44 at half its step is from RK44, before
+    the change) with a fraction of the kernel calls."""
+    import railsim.vehicle.implicit as I
+
+    init = I.EventSwitchingSolver.__init__
+
+    def tight(self, *a, **k):
+        init(self, *a, **{**k, "load_jump": 0.02})
+
+    monkeypatch.setattr(I.EventSwitchingSolver, "__init__", tight)
     runs = _pair(tmp_path, "seed001_R450.yaml", ["speed.value=10", "distance=16"])
     (s_ref, ref), (s, run) = runs["RK44"], runs["implicit"]
     assert s_ref["stop_reason"] == s["stop_reason"] == "completed"
-    assert s["solver_method"] == "implicit" and s["contact_events"] + s["newton_failures"] >= 2
+    assert s["solver_method"] == "implicit" and s["contact_events"] >= 2, s["contact_events"]
     assert 0.0 < s["explicit_time"] < 0.2 * s["simulated_time"]
     assert np.all(np.diff(run.t) > 0)  # rolled-back steps never reach the output
     lat, aoa = _deviation(ref, run)
