@@ -6,23 +6,26 @@ the wheel's total normal force vector F = sum over slots of FN n (track y, z). I
 dF_i = F_{i+1} - F_i varies smoothly along a sweep, so a jump of size s at step i shows as
 J_i = |dF_i - (dF_{i-1} + dF_{i+1}) / 2| ~ s, while a smooth variation gives J_i ~ h^2 |F''| << |dF|.
 Criterion: a model is continuous when J stays below half the median step |dF| over the whole sweep.
-Truth: a continuous model has J bounded by the smooth variation at every step; the jumps of the Hertz
-point model at the same poses (a contact point appearing with a finite penetration) show the
-measure detects a jump.
+Truth: a continuous model has J bounded by the smooth variation at every step; the jumps of
+Kik-Piotrowski at the same poses (each patch solved on its own) show the measure detects a jump.
 
 Three splits (measured with 20 strips, 41 region samples, eps 0.55):
 
 1. Tread, 50 um below the centred rest, y = -0.3..0.7 mm: the wide conformal tread overlap develops
    a second minimum on its flank at y = 0.080 mm (split) and loses it at 0.325 mm (merge).
-   Hertz jumps by J = 78 and 231 median steps (+47 %, -66 % of the force); the curved patch stays
+   Hertz jumped by J = 78 and 231 median steps (+47 %, -66 % of the force) while each of its
+   contacts kept its whole penetration; since a merging contact hands its approach over
+   (railsim.contact.search.shared_overlap) it is continuous at the split (J = 0.48) and has a
+   kink at the merge (J = 1.44, +1.4 %; J halves with the step). The curved patch stays
    continuous (max J = 0.25 median steps; +0.39 % and +0.49 % across the events, like the
    neighbouring steps), since Sun's strip forces of both patches are solved together (eq. 8 over
    all strips of the wheel). Kik-Piotrowski JUMPS: +26.8 % at the split (J = 45 median steps) and
    -13.1 % at the merge (J = 38): each patch is matched to the displacement at its own deepest
    point without the other patch's pressure, so two patches carry more than the one they were.
 2. Flange root on the flank, 200 um below the rest at y = 4.5 mm, y = 3.9..4.9 mm: the flange-root
-   minimum emerges inside the joint overlap at y = 4.310 mm. Hertz jumps (J = 11 median steps,
-   +12 %); the curved patch is continuous (max J = 0.23); Kik-Piotrowski is continuous at the split
+   minimum emerges inside the joint overlap at y = 4.310 mm. Hertz jumped there (J = 11 median
+   steps, +12 %) and is now continuous (max J = 0.46); the curved patch is continuous (max J =
+   0.23); Kik-Piotrowski is continuous at the split
    (J = 0.01: the new region's reference depth is its neighbour's, so its overlap is below the
    threshold (1 - eps) d_ref), but its second patch appears at y = 4.41 mm with a square-root onset
    (N ~ sqrt(y - y0): a finite displacement on a vanishing patch; J = 1.4 median steps there).
