@@ -13,8 +13,8 @@ speed: {value: 35.0, unit: m/s}
 distance: 52.0
 contact:
   # the non-Hertzian multi-point model: a wheel on the stock rail and the blade has two patches
-  # that grow and shrink continuously (a point model (Hertz) splits or merges its contacts when
-  # the ridge between two minima of the gap passes its prominence, and its force jumps then)
+  # that grow and shrink continuously (a point model (Hertz) is continuous too, since a merging
+  # contact hands its approach over, but its ellipses do not follow the patches' shapes)
   normal_model: curved_patch
   curved_patch: {strips: 20}
   tangential_model: fastsim

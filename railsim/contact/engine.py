@@ -204,7 +204,7 @@ def contact_forces(cz, vel, V, p_min, mp, kcoef, htab, stab, ctab, out, reg, str
             delta = o[L.DELTA]
             d1 = 1.0
             if ncode < L.N_KIK_PIOTROWSKI:
-                delta -= o[L.DELTA_RED]  # the overlap shared with the wheel's other contacts
+                delta -= o[L.DELTA_RED]  # handed over as the contact merges (search.shared_overlap)
                 if delta < 0.0:
                     delta = 0.0
                 A = 0.5 * (o[L.KWX] + o[L.KRX])

@@ -153,7 +153,7 @@ SHARE_BAND = 5.0
 
 @njit(cache=True)
 def shared_overlap(k, out, work, prom):
-    """Approach each active contact of wheel k hands to its neighbours before it merges: ``DELTA_RED`` [m].
+    """Approach [m] each active contact of wheel k hands over to its neighbours as it merges.
 
     Two gap minima are separate contacts while the ridge between them rises at least ``prom``
     above the shallower one (the search's test, on the coarse vertical gaps in ``work``). On a
@@ -171,16 +171,18 @@ def shared_overlap(k, out, work, prom):
     (``w_ji -> 0``) keeps its whole approach and goes on alone, and two contacts that pass
     each other in depth share the fade evenly. Contacts whose ridge stands more than ``Q``
     above the limit are untouched: the tread and flange contacts of ordinary two-point
-    contact, and joined overlaps whose minima are well apart (flange root and flank). The
-    band is a choice (the papers treat each Hertz contact on its own): wide enough that the
-    fade is no stiffer than the contact itself (``delta ~ 50 um``, ``Q = 10 um``), narrow
-    enough to leave the separate contacts alone. The non-Hertzian models make their own
-    patches continuous where overlaps join (:mod:`railsim.contact.patch`) and ignore it.
+    contact, and joined overlaps whose ridge stands well above the shallower minimum. The band
+    is a choice (the papers treat each Hertz contact on its own). A wider one changes more
+    contacts: taking the shared overlap off both contacts everywhere set a flange root and
+    flank oscillating at 7 Hz on the R = 100 m curve. A narrower one makes the fade steeper:
+    at 10 um its largest 5 um step on the tread sweep of ``tests/contact/test_multipoint.py``
+    is 3.2 times the sweep's median step. The non-Hertzian models make their own patches
+    continuous where overlaps join (:mod:`railsim.contact.patch`) and ignore it.
 
-    On entry ``DELTA_RED`` holds each slot's index in the coarse scan; on return the
-    reduction (0.0 for inactive slots).
+    On entry ``DELTA_RED`` (layout) holds each slot's index in the coarse scan; on return
+    the reduction (0.0 for inactive slots).
     """
-    js = (int(out[k, 0, L.DELTA_RED]), int(out[k, 1, L.DELTA_RED]), int(out[k, 2, L.DELTA_RED]))  # MAXC = 3
+    js = (int(out[k, 0, L.DELTA_RED]), int(out[k, 1, L.DELTA_RED]), int(out[k, 2, L.DELTA_RED]))
     band = SHARE_BAND * prom
     for c in range(L.MAXC):
         if out[k, c, L.ACTIVE] == 0.0:
