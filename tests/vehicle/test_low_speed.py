@@ -87,10 +87,11 @@ def test_implicit_matches_rk44_through_contact_events(tmp_path, monkeypatch):
     split and merge at 3.3-4.6 s. Since a merging Hertz contact hands its load over
     (:func:`railsim.contact.search.shared_overlap`) the wheel loads no longer jump there (38 kN
     before), and the implicit run meets no event at the default criterion (10 % of the static
-    wheel load). With the criterion at 2 % those load changes are events: the implicit run hands
-    them to RK44, follows the RK44 run within 1 % (measured: 0.09 % on the leading bogie, 0.5 % on
-    the trailing bogie's sub-micron motion, as far as RK44 at half its step is from RK44, before
-    the change) with a fraction of the kernel calls."""
+    wheel load). With the criterion at 2 % those load changes are events (2 measured): the
+    implicit run hands them to RK44 and follows the RK44 run within 1 % (measured: 0.02 % lateral
+    and 0.05-0.12 % angle of attack on the leading bogie, 0.5 % on the trailing bogie's
+    sub-micron motion, about as far as RK44 at half its step is from RK44) with 9 % of its
+    kernel calls."""
     import railsim.vehicle.implicit as I
 
     init = I.EventSwitchingSolver.__init__
