@@ -146,6 +146,18 @@ def _brent_min(k, a, x0, b, tol, wt, wy0, wdy, rt, ry0, rdy, rn, r0, dtc, hg, cy
     return x, fx
 
 
+@njit(cache=True, inline="always")
+def _coarse_ridge(work, ja, jb):
+    """Largest coarse gap in ``work`` between the scan indices ja and jb (both included): the
+    ridge between two minima, for the search's separation test and :func:`shared_overlap`."""
+    lo, hi = (ja, jb) if ja < jb else (jb, ja)
+    ridge = -1e9
+    for m in range(lo, hi + 1):
+        if work[m] > ridge:
+            ridge = work[m]
+    return ridge
+
+
 #: ridge heights (above the search's limit, in prominences) over which a contact that is about to
 #: merge into its neighbour hands its load over (:func:`shared_overlap`)
 SHARE_BAND = 5.0
@@ -193,11 +205,7 @@ def shared_overlap(k, out, work, prom):
             if c2 == c or out[k, c2, L.ACTIVE] == 0.0:
                 continue
             ja, jb = js[c], js[c2]
-            lo, hi = (ja, jb) if ja < jb else (jb, ja)
-            ridge = -1e9
-            for m in range(lo, hi + 1):
-                if work[m] > ridge:
-                    ridge = work[m]
+            ridge = _coarse_ridge(work, ja, jb)
             qi = max(ridge - work[ja] - prom, 0.0)
             if qi >= band:
                 continue
@@ -369,11 +377,7 @@ def search_wheelset(pose, wtab, rtab, params, out, reg, nsamp, work):
                 separate = True
                 for c in range(nfound):
                     jc = int(out[k, c, L.GAP_V])  # temporary: coarse index of accepted minima
-                    lo, hi = (j, jc) if j < jc else (jc, j)
-                    ridge = -1e9
-                    for m in range(lo, hi + 1):
-                        if work[m] > ridge:
-                            ridge = work[m]
+                    ridge = _coarse_ridge(work, j, jc)
                     if ridge < max(gj, work[jc]) + prom:
                         separate = False
                         break
