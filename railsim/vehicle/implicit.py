@@ -46,7 +46,10 @@ The answer
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from railsim.contact import layout as L
 from railsim.vehicle import coupling as C
@@ -202,8 +205,8 @@ class EventSwitchingSolver:
         self.jump_tol = float(jump_tol)
         self.max_iterations = int(max_iterations)
         wl = np.array([model.static_wheel_load[n] for n in model.wheelset_names])
-        self.load_tol = load_jump * wl[:, None]
-        self.appear_tol = appear_load * wl[:, None]
+        self.load_tol = load_jump * wl
+        self.appear_tol = appear_load * wl
         self.jacobian = model.enable_contact_jacobian()
         n2 = len(model.mbs.systemData.GetODE2Coordinates())
         self._q = np.zeros(n2)
@@ -220,10 +223,7 @@ class EventSwitchingSolver:
 
     # -- contact events -----------------------------------------------------------------------
     def _remember_contacts(self):
-        c = self.model.contacts
-        self._act[:] = c[:, :, :, L.ACTIVE] != 0.0
-        self._yw[:] = c[:, :, :, L.Y_W]
-        self._fn[:] = np.where(self._act, c[:, :, :, L.FN], 0.0)
+        remember_contacts(self.model.contacts, self._act, self._yw, self._fn)
 
     def contact_event(self):
         """Have the contacts (of the kernel's last call) jumped since they were remembered?
@@ -237,31 +237,11 @@ class EventSwitchingSolver:
         carrying more than ``appear_load`` of it appearing or vanishing. A contact appearing or
         vanishing at zero load is no event: its force is continuous (Hertz: delta^1.5; a
         contact that splits off a shared overlap, :func:`railsim.contact.search.shared_overlap`),
-        which the implicit integrator handles.
+        which the implicit integrator handles. The test runs once per implicit step
+        (:func:`contact_jump`).
         """
-        c = self.model.contacts
-        act = c[:, :, :, L.ACTIVE] != 0.0
-        yw = c[:, :, :, L.Y_W]
-        d = np.abs(yw[:, :, :, None] - self._yw[:, :, None, :])
-        d[~(act[:, :, :, None] & self._act[:, :, None, :])] = np.inf
-        n_new, n_old = act.sum(axis=2), self._act.sum(axis=2)
-        far_new = act & (d.min(axis=3) > self.jump_tol)  # new contacts with no old one near
-        far_old = self._act & (d.min(axis=2) > self.jump_tol)
-        far = np.where((n_new <= n_old)[:, :, None], far_new, far_old)
-        if np.any(far & (np.minimum(n_new, n_old) > 0)[:, :, None]):
-            return True
-        fn = np.where(act, c[:, :, :, L.FN], 0.0)
-        if np.any(np.abs(fn.sum(axis=2) - self._fn.sum(axis=2)) > self.load_tol) or \
-                np.any(np.abs(fn.max(axis=2) - self._fn.max(axis=2)) > self.load_tol):
-            return True
-        # a contact appearing or vanishing with a load (not at zero penetration): the smallest
-        # contact load of the wheel in its state with more contacts
-        changed = n_new != n_old
-        if not np.any(changed):
-            return False
-        big = np.where((n_new > n_old)[:, :, None], np.where(act, fn, np.inf),
-                       np.where(self._act, self._fn, np.inf)).min(axis=2)
-        return bool(np.any(changed & (big > self.appear_tol)))
+        return contact_jump(self.model.contacts, self._act, self._yw, self._fn, self.jump_tol,
+                            self.load_tol, self.appear_tol)
 
     # -- Exudyn settings and states --------------------------------------------------------------
     def _settings(self, method, t0, t1, h):
@@ -380,3 +360,129 @@ class EventSwitchingSolver:
                 t = t1
                 implicit = True
         return self.stats
+
+
+@njit(cache=True)
+def remember_contacts(contacts, act, yw, fn):
+    """Copy the contacts' activity, wheel-profile abscissa y_w [m] and normal force [N].
+
+    ``contacts`` (n_wheelsets, 2, MAXC, NF) in :mod:`railsim.contact.layout`; ``act``,
+    ``yw``, ``fn`` (n_wheelsets, 2, MAXC), written (the force of an inactive slot as 0).
+    """
+    for w in range(contacts.shape[0]):
+        for s in range(2):
+            for k in range(contacts.shape[2]):
+                a = contacts[w, s, k, L.ACTIVE] != 0.0
+                act[w, s, k] = a
+                yw[w, s, k] = contacts[w, s, k, L.Y_W]
+                fn[w, s, k] = contacts[w, s, k, L.FN] if a else 0.0
+
+
+@njit(cache=True)
+def _loads(contacts, w, s):
+    """Total and largest normal force of a wheel's active contacts [N] (NaN if any is NaN)."""
+    tot = 0.0
+    big = -math.inf
+    for k in range(contacts.shape[2]):
+        f = contacts[w, s, k, L.FN] if contacts[w, s, k, L.ACTIVE] != 0.0 else 0.0
+        tot += f
+        if f > big or f != f:
+            big = f if f != f or big == big else big
+    return tot, big
+
+
+@njit(cache=True)
+def contact_jump(contacts, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
+    """The contact-event test of :class:`EventSwitchingSolver` (see its ``contact_event``).
+
+    Parameters
+    ----------
+    contacts : ndarray (n_wheelsets, 2, MAXC, NF)
+        The contacts now (:mod:`railsim.contact.layout`).
+    act0, yw0, fn0 : ndarray (n_wheelsets, 2, MAXC)
+        The remembered contacts (:func:`remember_contacts`): active, y_w [m], normal force [N].
+    jump_tol : float
+        Largest move of a contact point along the wheel profile that is no event [m].
+    load_tol, appear_tol : ndarray (n_wheelsets,)
+        Largest change of a wheel's total or largest contact load, and largest load of a
+        contact appearing or vanishing, that are no event [N].
+
+    Returns
+    -------
+    bool
+        True at an event.
+    """
+    nw, _, mc = act0.shape
+    for w in range(nw):
+        for s in range(2):
+            n_new = 0
+            n_old = 0
+            for k in range(mc):
+                if contacts[w, s, k, L.ACTIVE] != 0.0:
+                    n_new += 1
+                if act0[w, s, k]:
+                    n_old += 1
+            # a contact point jumping: a contact of the state with fewer contacts (either
+            # when equal) that has no contact of the other state within jump_tol
+            if n_new > 0 and n_old > 0:
+                for k in range(mc):
+                    if n_new <= n_old:
+                        if contacts[w, s, k, L.ACTIVE] == 0.0:
+                            continue
+                        y = contacts[w, s, k, L.Y_W]
+                    else:
+                        if not act0[w, s, k]:
+                            continue
+                        y = yw0[w, s, k]
+                    near = math.inf
+                    for m in range(mc):
+                        if n_new <= n_old:
+                            if not act0[w, s, m]:
+                                continue
+                            d = abs(y - yw0[w, s, m])
+                        else:
+                            if contacts[w, s, m, L.ACTIVE] == 0.0:
+                                continue
+                            d = abs(contacts[w, s, m, L.Y_W] - y)
+                        if d < near or d != d:
+                            near = d if d != d or near == near else near
+                    if near > jump_tol:
+                        return True
+            # a wheel's total or largest contact load changing
+            tot, big = _loads(contacts, w, s)
+            tot0 = 0.0
+            big0 = -math.inf
+            for k in range(mc):
+                f = fn0[w, s, k]
+                tot0 += f
+                if f > big0 or f != f:
+                    big0 = f if f != f or big0 == big0 else big0
+            if abs(tot - tot0) > load_tol[w] or abs(big - big0) > load_tol[w]:
+                return True
+    # a contact appearing or vanishing with a load: the smallest contact load of the wheel in
+    # its state with more contacts
+    for w in range(nw):
+        for s in range(2):
+            n_new = 0
+            n_old = 0
+            for k in range(mc):
+                if contacts[w, s, k, L.ACTIVE] != 0.0:
+                    n_new += 1
+                if act0[w, s, k]:
+                    n_old += 1
+            if n_new == n_old:
+                continue
+            small = math.inf
+            for k in range(mc):
+                if n_new > n_old:
+                    if contacts[w, s, k, L.ACTIVE] != 0.0:
+                        f = contacts[w, s, k, L.FN]
+                        if f < small or f != f:
+                            small = f if f != f or small == small else small
+                elif act0[w, s, k]:
+                    f = fn0[w, s, k]
+                    if f < small or f != f:
+                        small = f if f != f or small == small else small
+            if small > appear_tol[w]:
+                return True
+    return False
