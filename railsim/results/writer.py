@@ -12,6 +12,13 @@ topic                                  schema                      messages
 ``/run/stop``                          ``railsim.StopReason``      one, from close()
 =====================================  ==========================  ==================
 
+Encoding: the messages are protobuf (the schemas written into the file), encoded with a fixed
+layout in which every field is present (:class:`_Fixed`; explicit zeros parse like the omitted
+fields of ``SerializeToString``): one numpy gather per message kind and step instead of a
+protobuf object per message, 0.37 against 0.65 ms per step for 7 bodies and 2 wheelsets
+(``tests/results/test_mcap.py::test_write_speed``; the messages decode to the field-by-field
+protobuf ones, ``test_messages_equal_protobuf_built_ones``).
+
 Patch strips of the non-elliptic normal models (layout ``SP_*`` rows, argument ``strips``
 of :meth:`RunWriter.write_step`) go into ``Contact.strips`` of their contact.
 
@@ -29,6 +36,7 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 from typing import Any
 
 import numpy as np
@@ -112,6 +120,94 @@ def _varint(v: int) -> bytes:
         v >>= 7
     out.append(v)
     return bytes(out)
+
+
+class _Fixed:
+    """Fixed-layout protobuf encoding of a message whose fields are doubles and nested messages.
+
+    Every field is written (explicit zeros are valid protobuf and parse like omitted ones), so
+    the encoded size is constant and a whole array of messages is filled with one numpy gather,
+    as the strips above. :meth:`dbl` adds a double field read from column ``col`` of the
+    values given to :meth:`encode`; :meth:`byte` a one-byte varint field (values 0-127) filled
+    by the caller at :attr:`byte_offsets`; :meth:`msg` a nested fixed message.
+    """
+
+    def __init__(self) -> None:
+        self.tmpl = bytearray()
+        self.cols: list[tuple[int, int]] = []  # (byte offset of the double, value column)
+        self.byte_offsets: list[int] = []
+
+    def dbl(self, field: int, col: int) -> "_Fixed":
+        self.tmpl += _varint(field << 3 | 1)
+        self.cols.append((len(self.tmpl), col))
+        self.tmpl += bytes(8)
+        return self
+
+    def byte(self, field: int) -> "_Fixed":
+        self.tmpl += _varint(field << 3)
+        self.byte_offsets.append(len(self.tmpl))
+        self.tmpl += b"\x00"
+        return self
+
+    def msg(self, field: int, sub: "_Fixed") -> "_Fixed":
+        self.tmpl += _varint(field << 3 | 2) + _varint(len(sub.tmpl))
+        off = len(self.tmpl)
+        self.tmpl += sub.tmpl
+        self.cols += [(o + off, c) for o, c in sub.cols]
+        self.byte_offsets += [o + off for o in sub.byte_offsets]
+        return self
+
+    def vec(self, field: int, *cols: int) -> "_Fixed":
+        """A ``foxglove.Vector3`` (3 columns) or ``foxglove.Quaternion`` (x, y, z, w: 4 columns)."""
+        sub = _Fixed()
+        for i, c in enumerate(cols):
+            sub.dbl(i + 1, c)
+        return self.msg(field, sub)
+
+    def compile(self) -> "_Fixed":
+        self.size = len(self.tmpl)
+        self._tmpl = np.frombuffer(bytes(self.tmpl), np.uint8)
+        self._order = np.array([c for _, c in self.cols], np.int64)
+        self._bytes = np.concatenate([np.arange(o, o + 8) for o, _ in self.cols])
+        return self
+
+    def encode(self, values: np.ndarray) -> np.ndarray:
+        """(n, size) uint8 records of the rows of ``values`` (n, columns)."""
+        n = values.shape[0]
+        out = np.empty((n, self.size), np.uint8)
+        out[:] = self._tmpl
+        vals = np.ascontiguousarray(values[:, self._order], dtype="<f8")
+        out[:, self._bytes] = vals.view(np.uint8).reshape(n, -1)
+        return out
+
+
+def _string_field(field: int, text: str) -> bytes:
+    b = text.encode()
+    return _varint(field << 3 | 2) + _varint(len(b)) + b
+
+
+def _timestamp_field(ns: int) -> bytes:
+    """Field 1, a ``google.protobuf.Timestamp`` of ``ns`` nanoseconds (every message's ``timestamp``)."""
+    sec, nanos = divmod(ns, 1_000_000_000)
+    inner = b"\x08" + _varint(sec) + b"\x10" + _varint(nanos)
+    return b"\x0a" + _varint(len(inner)) + inner
+
+
+# BodyState after its timestamp and name: value columns [x, y, z, qw, qx, qy, qz, vx, vy, vz, wx, wy, wz, distance]
+_BODY = (_Fixed().vec(3, 0, 1, 2).vec(4, 4, 5, 6, 3).vec(5, 7, 8, 9).vec(6, 10, 11, 12).dbl(7, 13)).compile()
+# FrameTransform after timestamp and frame ids: the same columns
+_TF = (_Fixed().vec(4, 0, 1, 2).vec(5, 4, 5, 6, 3)).compile()
+# WheelsetState after timestamp and name: value columns WHEELSET_COLUMNS
+_WS = (_Fixed().dbl(3, 0).dbl(4, 1).dbl(5, 2)
+       .msg(6, _Fixed().dbl(1, 3).dbl(2, 4).dbl(3, 7)).msg(7, _Fixed().dbl(1, 5).dbl(2, 6).dbl(3, 8))
+       .dbl(8, 9)).compile()
+# Contact without its strips: value columns the layout fields, then FN * (NX, NY, NZ) at NF, NF+1, NF+2
+_CONTACT = (_Fixed().byte(1).dbl(2, L.Y_W).dbl(3, L.Y_R).dbl(4, L.S_W).dbl(5, L.S_R).vec(6, L.X, L.Y, L.Z)
+            .dbl(7, L.GAMMA).dbl(8, L.R_ROLL).vec(9, L.NX, L.NY, L.NZ).vec(10, L.NF, L.NF + 1, L.NF + 2)
+            .dbl(11, L.FN).msg(12, _Fixed().dbl(1, L.XI).dbl(2, L.ETA).dbl(3, L.PHI))
+            .msg(13, _Fixed().dbl(1, L.FX).dbl(2, L.FY)).dbl(14, L.MZ)
+            .msg(15, _Fixed().dbl(1, L.A).dbl(2, L.B).dbl(3, L.PMAX)).dbl(16, L.DELTA)).compile()
+assert L.MAXC < 128 and len(_CONTACT.byte_offsets) == 1
 
 
 def _library() -> str:
@@ -249,28 +345,30 @@ class RunWriter:
     def _setup_channels(self) -> None:
         self._schemas: dict[str, int] = {}
         self._body_ch = []
-        self._body_msg = []
-        self._tf_msg = []
+        #: constant fields of each message after its timestamp (names, frame ids)
+        self._body_head = []
+        self._tf_head = []
         sel = self.channels
         self._tf_ch = self._channel("/tf", S.FrameTransform) if "tf" in sel else None
         for i, name in enumerate(self.body_names):
             if "bodies" in sel:
                 self._body_ch.append(self._channel(f"/bodies/{name}", S.BodyState, body=name, index=i))
-            self._body_msg.append(S.BodyState(name=name))
-            self._tf_msg.append(S.FrameTransform(parent_frame_id="world", child_frame_id=name))
+            self._body_head.append(_string_field(2, name))
+            self._tf_head.append(_string_field(2, "world") + _string_field(3, name))
         self._ws_ch = []
-        self._ws_msg = []
+        self._ws_head = []
         self._ct_ch = []
+        self._ct_head = []
         for i, name in enumerate(self.wheelset_names):
             if "wheelsets" in sel:
                 self._ws_ch.append(self._channel(f"/wheelsets/{name}", S.WheelsetState, wheelset=name, index=i))
-            self._ws_msg.append(S.WheelsetState(name=name))
+            self._ws_head.append(_string_field(2, name))
+            self._ct_head.append(tuple(_string_field(2, name) + _string_field(3, side) for side in SIDES))
             if "contacts" in sel:
                 self._ct_ch.append(tuple(
                     self._channel(f"/contacts/{name}/{side}", S.WheelContacts, wheelset=name, index=i,
                                   side=side) for side in SIDES))
         self._stop_ch = self._channel("/run/stop", S.StopReason)
-        self._contact_msg = S.Contact()  # reused: _fill_contact sets every field
 
     # ------------------------------------------------------------------ steps
     def write_step(self, t: float, distance: float, body_pose, body_vel, contacts, wheelsets,
@@ -304,91 +402,58 @@ class RunWriter:
         ns = _ns(t)
         seq = self.n_steps & 0xFFFFFFFF
         add = self._w.add_message
-        dist = float(distance)
-        poses = pose.tolist()
-        vels = vel.tolist()
-        for i in range(nb):
-            x, y, z, qw, qx, qy, qz = poses[i]
-            vx, vy, vz, wx, wy, wz = vels[i]
-            m = self._body_msg[i]
-            _stamp(m.timestamp, ns)
-            p = m.position
-            p.x, p.y, p.z = x, y, z
-            q = m.orientation
-            q.x, q.y, q.z, q.w = qx, qy, qz, qw
-            v = m.velocity
-            v.x, v.y, v.z = vx, vy, vz
-            v = m.angular_velocity
-            v.x, v.y, v.z = wx, wy, wz
-            m.distance = dist
-            if self._body_ch:
-                add(self._body_ch[i], ns, m.SerializeToString(), ns, seq)
-            if self._tf_ch is None:
-                continue
-            f = self._tf_msg[i]
-            _stamp(f.timestamp, ns)
-            p = f.translation
-            p.x, p.y, p.z = x, y, z
-            q = f.rotation
-            q.x, q.y, q.z, q.w = qx, qy, qz, qw
-            add(self._tf_ch, ns, f.SerializeToString(), ns, seq)
-        wsl = ws.tolist()
+        ts = _timestamp_field(ns)
+        bv = np.empty((nb, 14))
+        bv[:, :7] = pose
+        bv[:, 7:13] = vel
+        bv[:, 13] = float(distance)
+        if self._body_ch:
+            rec = _BODY.encode(bv).tobytes()
+            n = _BODY.size
+            for i in range(nb):
+                add(self._body_ch[i], ns, ts + self._body_head[i] + rec[i * n:(i + 1) * n], ns, seq)
+        if self._tf_ch is not None:
+            rec = _TF.encode(bv).tobytes()
+            n = _TF.size
+            for i in range(nb):
+                add(self._tf_ch, ns, ts + self._tf_head[i] + rec[i * n:(i + 1) * n], ns, seq)
+        if self._ws_ch:
+            rec = _WS.encode(ws).tobytes()
+            n = _WS.size
+            for j in range(nw):
+                add(self._ws_ch[j], ns, ts + self._ws_head[j] + rec[j * n:(j + 1) * n], ns, seq)
+        if not self._ct_ch:
+            self.n_steps += 1
+            self._last_ns = ns
+            return
+        rows = con.reshape(-1, L.NF)
+        cv = np.empty((rows.shape[0], L.NF + 3))
+        cv[:, :L.NF] = rows
+        cv[:, L.NF:] = rows[:, L.NX:L.NZ + 1] * rows[:, L.FN:L.FN + 1]
+        crec = _CONTACT.encode(cv)
+        crec[:, _CONTACT.byte_offsets[0]] = np.arange(rows.shape[0]) % L.MAXC  # slot
+        crec = crec.tobytes()
+        n = _CONTACT.size
+        active = (rows[:, L.ACTIVE] > 0.5).tolist()
+        nstrip = rows[:, L.NSTRIP].tolist()
+        stations = ws[:, 0].tolist()
         for j in range(nw):
-            s, y, aoa, yl, ql, yr, qr, yql, yqr, yaw_rate = wsl[j]
-            m = self._ws_msg[j]
-            _stamp(m.timestamp, ns)
-            m.station, m.lateral_displacement, m.angle_of_attack, m.yaw_rate = s, y, aoa, yaw_rate
-            w = m.left
-            w.lateral_force, w.vertical_force, w.derailment_ratio = yl, ql, yql
-            w = m.right
-            w.lateral_force, w.vertical_force, w.derailment_ratio = yr, qr, yqr
-            if self._ws_ch:
-                add(self._ws_ch[j], ns, m.SerializeToString(), ns, seq)
-            if not self._ct_ch:
-                continue
-            name = self.wheelset_names[j]
             for side in (0, 1):
-                rows = con[j, side]
-                m = S.WheelContacts(wheelset=name, side=SIDES[side], station=s)
-                _stamp(m.timestamp, ns)
-                parts = [m.SerializeToString()]  # fields 1-4, then the contacts (field 5)
+                parts = [ts, self._ct_head[j][side], b"\x21", struct.pack("<d", stations[j])]
                 for k in range(L.MAXC):
-                    if rows[k, L.ACTIVE] > 0.5:
-                        r = rows[k].tolist()
-                        c = self._contact_msg
-                        self._fill_contact(c, k, r)
-                        body = c.SerializeToString()
-                        if strips is not None:
-                            ns_k = r[L.NSTRIP]
-                            ns_k = int(min(max(ns_k, 0.0), L.MAXSTRIP)) if ns_k == ns_k else 0
-                            if ns_k:
-                                body += encode_strips(strips[j, side, L.STRIP0[k]:L.STRIP0[k] + ns_k])
-                        parts += (b"\x2a", _varint(len(body)), body)
+                    r = (j * 2 + side) * L.MAXC + k
+                    if not active[r]:
+                        continue
+                    body = crec[r * n:(r + 1) * n]
+                    if strips is not None:
+                        ns_k = nstrip[r]
+                        ns_k = int(min(max(ns_k, 0.0), L.MAXSTRIP)) if ns_k == ns_k else 0
+                        if ns_k:
+                            body += encode_strips(strips[j, side, L.STRIP0[k]:L.STRIP0[k] + ns_k])
+                    parts += (b"\x2a", _varint(len(body)), body)
                 add(self._ct_ch[j][side], ns, b"".join(parts), ns, seq)
         self.n_steps += 1
         self._last_ns = ns
-
-    @staticmethod
-    def _fill_contact(c, slot: int, r: list) -> None:
-        c.slot = slot
-        c.y_wheel, c.y_rail, c.s_wheel, c.s_rail = r[L.Y_W], r[L.Y_R], r[L.S_W], r[L.S_R]
-        p = c.position
-        p.x, p.y, p.z = r[L.X], r[L.Y], r[L.Z]
-        c.contact_angle, c.rolling_radius = r[L.GAMMA], r[L.R_ROLL]
-        nx, ny, nz, fn = r[L.NX], r[L.NY], r[L.NZ], r[L.FN]
-        n = c.normal
-        n.x, n.y, n.z = nx, ny, nz
-        n = c.normal_force
-        n.x, n.y, n.z = fn * nx, fn * ny, fn * nz
-        c.normal_force_magnitude = fn
-        g = c.creepage
-        g.xi, g.eta, g.phi = r[L.XI], r[L.ETA], r[L.PHI]
-        g = c.creep_force
-        g.fx, g.fy = r[L.FX], r[L.FY]
-        c.spin_moment = r[L.MZ]
-        g = c.patch
-        g.a, g.b, g.p_max = r[L.A], r[L.B], r[L.PMAX]
-        c.penetration = r[L.DELTA]
 
     # ------------------------------------------------------------------ end
     def flush(self) -> None:

@@ -282,3 +282,77 @@ def test_write_speed(tmp_path, capsys):
         lines.append(f"write cost: {dt / n * 1e6:.0f} us/step for {nb} bodies, {nw} wheelset(s)")
     with capsys.disabled():
         print("\n" + "\n".join(lines))
+
+
+def _expected_messages(data, k):
+    """The messages of step k built field by field with the protobuf classes (the reference
+    for the writer's fixed-layout encoding)."""
+    from railsim.results import schema as S
+
+    t, dist, pose, vel, con, ws = data
+    sec, nanos = divmod(round(t[k] * 1e9), 10**9)
+    out = {}
+    for i, name in enumerate(BODIES):
+        x, y, z, qw, qx, qy, qz = pose[k, i]
+        m = S.BodyState(name=name, distance=dist[k])
+        m.timestamp.seconds, m.timestamp.nanos = sec, nanos
+        m.position.x, m.position.y, m.position.z = x, y, z
+        m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w = qx, qy, qz, qw
+        m.velocity.x, m.velocity.y, m.velocity.z = vel[k, i, :3]
+        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = vel[k, i, 3:]
+        out[f"/bodies/{name}"] = m
+        f = S.FrameTransform(parent_frame_id="world", child_frame_id=name)
+        f.timestamp.seconds, f.timestamp.nanos = sec, nanos
+        f.translation.x, f.translation.y, f.translation.z = x, y, z
+        f.rotation.x, f.rotation.y, f.rotation.z, f.rotation.w = qx, qy, qz, qw
+        out.setdefault("/tf", []).append(f)
+    for j, name in enumerate(WHEELSETS):
+        s, lat, aoa, yl, ql, yr, qr, yql, yqr, yaw_rate = ws[k, j]
+        m = S.WheelsetState(name=name, station=s, lateral_displacement=lat, angle_of_attack=aoa, yaw_rate=yaw_rate)
+        m.timestamp.seconds, m.timestamp.nanos = sec, nanos
+        m.left.lateral_force, m.left.vertical_force, m.left.derailment_ratio = yl, ql, yql
+        m.right.lateral_force, m.right.vertical_force, m.right.derailment_ratio = yr, qr, yqr
+        out[f"/wheelsets/{name}"] = m
+        for side, sname in enumerate(("left", "right")):
+            wc = S.WheelContacts(wheelset=name, side=sname, station=s)
+            wc.timestamp.seconds, wc.timestamp.nanos = sec, nanos
+            for slot in range(L.MAXC):
+                r = con[k, j, side, slot]
+                if r[L.ACTIVE] <= 0.5:
+                    continue
+                c = wc.contacts.add(slot=slot, y_wheel=r[L.Y_W], y_rail=r[L.Y_R], s_wheel=r[L.S_W],
+                                    s_rail=r[L.S_R], contact_angle=r[L.GAMMA], rolling_radius=r[L.R_ROLL],
+                                    normal_force_magnitude=r[L.FN], spin_moment=r[L.MZ], penetration=r[L.DELTA])
+                c.position.x, c.position.y, c.position.z = r[L.X], r[L.Y], r[L.Z]
+                c.normal.x, c.normal.y, c.normal.z = r[L.NX], r[L.NY], r[L.NZ]
+                c.normal_force.x, c.normal_force.y, c.normal_force.z = r[L.FN] * r[L.NX], r[L.FN] * r[L.NY], r[L.FN] * r[L.NZ]
+                c.creepage.xi, c.creepage.eta, c.creepage.phi = r[L.XI], r[L.ETA], r[L.PHI]
+                c.creep_force.fx, c.creep_force.fy = r[L.FX], r[L.FY]
+                c.patch.a, c.patch.b, c.patch.p_max = r[L.A], r[L.B], r[L.PMAX]
+            out[f"/contacts/{name}/{sname}"] = wc
+    return out
+
+
+def test_messages_equal_protobuf_built_ones(tmp_path):
+    """Every message the writer encodes (fixed layout, explicit zeros) decodes, with the official
+    MCAP protobuf decoder, to the message built field by field with the protobuf classes."""
+    data = make_data(5, 40)
+    data[2][3, 0, :] = 0.0  # zeros, which protobuf itself leaves out
+    data[4][4, 0, 0, 0, :] = 0.0
+    data[4][4, 0, 0, 0, L.ACTIVE] = 1.0
+    path = tmp_path / "run.mcap"
+    write_run(path, data)
+    n = 0
+    with open(path, "rb") as f:
+        for _, channel, message, decoded in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages():
+            if channel.topic == "/run/stop":
+                continue
+            k = round(message.log_time * 1e-9 / DT)
+            want = _expected_messages(data, k)[channel.topic]
+            if channel.topic == "/tf":
+                want = want[BODIES.index(decoded.child_frame_id)]
+            # the decoder's class is built from the file's own schema: compare by content
+            assert type(want).FromString(decoded.SerializeToString()) == want, channel.topic
+            assert type(want).FromString(message.data) == want, channel.topic
+            n += 1
+    assert n == 40 * (2 * len(BODIES) + len(WHEELSETS) * 3)
