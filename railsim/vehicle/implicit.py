@@ -17,9 +17,10 @@ Contact events
     The contact forces are smooth between *contact events* and jump at them: two contacts of
     a wheel merging into one, a contact point jumping across the profile (S1002 on 60E1: a
     wheel load drops by ~38 kN within 1e-7 m of lateral shift when a two-point contact
-    merges). Across such a jump an implicit step may not exist at all: the Newton iterates
-    straddle it and alternate between its two sides (measured: a residual of 1.4e5 N that no
-    step size, down to 1e-8 s, reduces; Exudyn's generalized-alpha alone stops there). Where a
+    merges: Kik-Piotrowski; Hertz did before :func:`railsim.contact.search.shared_overlap`).
+    Across such a jump an implicit step may not exist at all: the Newton iterates straddle it
+    and alternate between its two sides (measured: a residual of 1.4e5 N that no step size,
+    down to 1e-8 s, reduces; Exudyn's generalized-alpha alone stops there). Where a
     step does exist, a 1 ms step misplaces the kick the jump gives the wheelset (the wheel
     settles by tens of um through the ~200 Hz wheel-rail vertical mode within ~15 ms, and the
     lateral force follows): a variant with one Newton iteration per step left the leading
@@ -35,8 +36,8 @@ Contact events
 
 The answer
     On the whole seed-001 track at 10 km/h the lateral displacement and angle of attack of all
-    four wheelsets stay within 0.25 % (R = 450 m: 0.05 % and 0.21 %; R = 100 m: 0.09 % and
-    0.01 %) of their largest value in the RK44 run at every output sample, with 5.5 and 2.9 times
+    four wheelsets stay within 0.07 % (R = 450 m: 0.041 % and 0.023 %; R = 100 m: 0.068 % and
+    0.008 %) of their largest value in the RK44 run at every output sample, with 7.3 and 4.5 times
     less wall time (``benchmarks/bench_low_speed.py``; tested in ``tests/vehicle/test_low_speed.py``).
     Over the first 16 m the deviations (largest on the trailing bogie's sub-micron motion) are
     those between RK44 at its step and at half of it (0.6 %, 0.4 %), and they shrink with
