@@ -217,6 +217,10 @@ class EventSwitchingSolver:
         self._act = np.zeros(shape, bool)
         self._yw = np.zeros(shape)
         self._fn = np.zeros(shape)
+        # compile (or load from the cache) the event kernels now: the run's clock and its stall
+        # guard start with the integration, when every kernel is compiled
+        self._remember_contacts()
+        self.contact_event()
         self.stats = {"implicit_steps": 0, "explicit_steps": 0, "newton_iterations": 0, "jacobians": 0,
                       "contact_events": 0, "newton_failures": 0, "explicit_time": 0.0}
         self.log = []
@@ -393,6 +397,19 @@ def _loads(contacts, w, s):
 
 
 @njit(cache=True)
+def _counts(contacts, act0, w, s):
+    """Active contacts of wheel (w, s) now and remembered."""
+    n_new = 0
+    n_old = 0
+    for k in range(act0.shape[2]):
+        if contacts[w, s, k, L.ACTIVE] != 0.0:
+            n_new += 1
+        if act0[w, s, k]:
+            n_old += 1
+    return n_new, n_old
+
+
+@njit(cache=True)
 def contact_jump(contacts, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
     """The contact-event test of :class:`EventSwitchingSolver` (see its ``contact_event``).
 
@@ -416,13 +433,7 @@ def contact_jump(contacts, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
     nw, _, mc = act0.shape
     for w in range(nw):
         for s in range(2):
-            n_new = 0
-            n_old = 0
-            for k in range(mc):
-                if contacts[w, s, k, L.ACTIVE] != 0.0:
-                    n_new += 1
-                if act0[w, s, k]:
-                    n_old += 1
+            n_new, n_old = _counts(contacts, act0, w, s)
             # a contact point jumping: a contact of the state with fewer contacts (either
             # when equal) that has no contact of the other state within jump_tol
             if n_new > 0 and n_old > 0:
@@ -464,13 +475,7 @@ def contact_jump(contacts, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
     # its state with more contacts
     for w in range(nw):
         for s in range(2):
-            n_new = 0
-            n_old = 0
-            for k in range(mc):
-                if contacts[w, s, k, L.ACTIVE] != 0.0:
-                    n_new += 1
-                if act0[w, s, k]:
-                    n_old += 1
+            n_new, n_old = _counts(contacts, act0, w, s)
             if n_new == n_old:
                 continue
             small = math.inf
