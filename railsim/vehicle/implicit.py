@@ -217,6 +217,7 @@ class EventSwitchingSolver:
         self._act = np.zeros(shape, bool)
         self._yw = np.zeros(shape)
         self._fn = np.zeros(shape)
+        self._act1, self._yw1, self._fn1 = np.zeros(shape, bool), np.zeros(shape), np.zeros(shape)  # the state now
         # compile (or load from the cache) the event kernels now: the run's clock and its stall
         # guard start with the integration, when every kernel is compiled
         self._remember_contacts()
@@ -245,7 +246,8 @@ class EventSwitchingSolver:
         which the implicit integrator handles. The test runs once per implicit step
         (:func:`contact_jump`).
         """
-        return contact_jump(self.model.contacts, self._act, self._yw, self._fn, self.jump_tol,
+        remember_contacts(self.model.contacts, self._act1, self._yw1, self._fn1)
+        return contact_jump(self._act1, self._yw1, self._fn1, self._act, self._yw, self._fn, self.jump_tol,
                             self.load_tol, self.appear_tol)
 
     # -- Exudyn settings and states --------------------------------------------------------------
@@ -384,41 +386,56 @@ def remember_contacts(contacts, act, yw, fn):
 
 
 @njit(cache=True)
-def _loads(contacts, w, s):
-    """Total and largest normal force of a wheel's active contacts [N] (NaN if any is NaN)."""
+def _sum_max(fn, w, s):
+    """Total and largest contact load of wheel (w, s) [N] (inactive slots hold 0; NaN if any is)."""
     tot = 0.0
     big = -math.inf
-    for k in range(contacts.shape[2]):
-        f = contacts[w, s, k, L.FN] if contacts[w, s, k, L.ACTIVE] != 0.0 else 0.0
+    for k in range(fn.shape[2]):
+        f = fn[w, s, k]
+        if f != f:
+            return math.nan, math.nan
         tot += f
-        if f > big or f != f:
-            big = f if f != f or big == big else big
+        big = max(big, f)
     return tot, big
 
 
 @njit(cache=True)
-def _counts(contacts, act0, w, s):
-    """Active contacts of wheel (w, s) now and remembered."""
-    n_new = 0
-    n_old = 0
-    for k in range(act0.shape[2]):
-        if contacts[w, s, k, L.ACTIVE] != 0.0:
-            n_new += 1
-        if act0[w, s, k]:
-            n_old += 1
-    return n_new, n_old
+def _nearest(y, act, yw, w, s):
+    """Distance from y to the nearest active contact of wheel (w, s) [m] (inf: none; NaN if any is)."""
+    near = math.inf
+    for m in range(act.shape[2]):
+        if act[w, s, m]:
+            d = abs(y - yw[w, s, m])
+            if d != d:
+                return math.nan
+            near = min(near, d)
+    return near
 
 
 @njit(cache=True)
-def contact_jump(contacts, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
+def _smallest(act, fn, w, s):
+    """Smallest load of the active contacts of wheel (w, s) [N] (inf: none; NaN if any is)."""
+    small = math.inf
+    for k in range(act.shape[2]):
+        if act[w, s, k]:
+            f = fn[w, s, k]
+            if f != f:
+                return math.nan
+            small = min(small, f)
+    return small
+
+
+@njit(cache=True)
+def contact_jump(act1, yw1, fn1, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
     """The contact-event test of :class:`EventSwitchingSolver` (see its ``contact_event``).
 
     Parameters
     ----------
-    contacts : ndarray (n_wheelsets, 2, MAXC, NF)
-        The contacts now (:mod:`railsim.contact.layout`).
+    act1, yw1, fn1 : ndarray (n_wheelsets, 2, MAXC)
+        The contacts now, as :func:`remember_contacts` copies them: active, y_w [m], normal
+        force [N] (0 for an inactive slot).
     act0, yw0, fn0 : ndarray (n_wheelsets, 2, MAXC)
-        The remembered contacts (:func:`remember_contacts`): active, y_w [m], normal force [N].
+        The remembered contacts, the same way.
     jump_tol : float
         Largest move of a contact point along the wheel profile that is no event [m].
     load_tol, appear_tol : ndarray (n_wheelsets,)
@@ -428,67 +445,43 @@ def contact_jump(contacts, act0, yw0, fn0, jump_tol, load_tol, appear_tol):
     Returns
     -------
     bool
-        True at an event.
+        True at an event. A NaN compares as no event (as in numpy: the run's own checks stop
+        a diverged state).
     """
     nw, _, mc = act0.shape
     for w in range(nw):
         for s in range(2):
-            n_new, n_old = _counts(contacts, act0, w, s)
-            # a contact point jumping: a contact of the state with fewer contacts (either
+            n1 = 0
+            n0 = 0
+            for k in range(mc):
+                n1 += act1[w, s, k]
+                n0 += act0[w, s, k]
+            # a contact point jumping: a contact of the state with fewer contacts (the new one
             # when equal) that has no contact of the other state within jump_tol
-            if n_new > 0 and n_old > 0:
+            if n1 > 0 and n0 > 0:
                 for k in range(mc):
-                    if n_new <= n_old:
-                        if contacts[w, s, k, L.ACTIVE] == 0.0:
-                            continue
-                        y = contacts[w, s, k, L.Y_W]
+                    if n1 <= n0:
+                        far = act1[w, s, k] and _nearest(yw1[w, s, k], act0, yw0, w, s) > jump_tol
                     else:
-                        if not act0[w, s, k]:
-                            continue
-                        y = yw0[w, s, k]
-                    near = math.inf
-                    for m in range(mc):
-                        if n_new <= n_old:
-                            if not act0[w, s, m]:
-                                continue
-                            d = abs(y - yw0[w, s, m])
-                        else:
-                            if contacts[w, s, m, L.ACTIVE] == 0.0:
-                                continue
-                            d = abs(contacts[w, s, m, L.Y_W] - y)
-                        if d < near or d != d:
-                            near = d if d != d or near == near else near
-                    if near > jump_tol:
+                        far = act0[w, s, k] and _nearest(yw0[w, s, k], act1, yw1, w, s) > jump_tol
+                    if far:
                         return True
             # a wheel's total or largest contact load changing
-            tot, big = _loads(contacts, w, s)
-            tot0 = 0.0
-            big0 = -math.inf
-            for k in range(mc):
-                f = fn0[w, s, k]
-                tot0 += f
-                if f > big0 or f != f:
-                    big0 = f if f != f or big0 == big0 else big0
-            if abs(tot - tot0) > load_tol[w] or abs(big - big0) > load_tol[w]:
+            tot1, big1 = _sum_max(fn1, w, s)
+            tot0, big0 = _sum_max(fn0, w, s)
+            if abs(tot1 - tot0) > load_tol[w] or abs(big1 - big0) > load_tol[w]:
                 return True
     # a contact appearing or vanishing with a load: the smallest contact load of the wheel in
     # its state with more contacts
     for w in range(nw):
         for s in range(2):
-            n_new, n_old = _counts(contacts, act0, w, s)
-            if n_new == n_old:
-                continue
-            small = math.inf
+            n1 = 0
+            n0 = 0
             for k in range(mc):
-                if n_new > n_old:
-                    if contacts[w, s, k, L.ACTIVE] != 0.0:
-                        f = contacts[w, s, k, L.FN]
-                        if f < small or f != f:
-                            small = f if f != f or small == small else small
-                elif act0[w, s, k]:
-                    f = fn0[w, s, k]
-                    if f < small or f != f:
-                        small = f if f != f or small == small else small
-            if small > appear_tol[w]:
+                n1 += act1[w, s, k]
+                n0 += act0[w, s, k]
+            if n1 > n0 and _smallest(act1, fn1, w, s) > appear_tol[w]:
+                return True
+            if n0 > n1 and _smallest(act0, fn0, w, s) > appear_tol[w]:
                 return True
     return False

@@ -29,9 +29,12 @@ def state(rows):
 
 
 def jumped(before, after):
-    act, yw, fn = (np.zeros((NW, 2, L.MAXC), t) for t in (bool, float, float))
-    remember_contacts(before, act, yw, fn)
-    return contact_jump(after, act, yw, fn, TOLS["jump_tol"], TOLS["load_tol"], TOLS["appear_tol"])
+    states = []
+    for c in (after, before):
+        act, yw, fn = (np.zeros((NW, 2, L.MAXC), t) for t in (bool, float, float))
+        remember_contacts(c, act, yw, fn)
+        states += (act, yw, fn)
+    return contact_jump(*states, TOLS["jump_tol"], TOLS["load_tol"], TOLS["appear_tol"])
 
 
 def reference(before, after):
