@@ -328,6 +328,43 @@ def test_tread_and_flange_root_give_two_patches(geo):
         assert 6 < g[0] < 9 and 15 < g[1] < 19
 
 
+def _wheel_normal_forces(o):
+    """Resultant normal force of each wheel's active patches (eq. 9 summed), (y, z) track frame [N]."""
+    act = o[:, :, L.ACTIVE] > 0
+    return np.stack([(o[:, :, L.FN] * o[:, :, L.NY] * act).sum(1), (o[:, :, L.FN] * o[:, :, L.NZ] * act).sum(1)], -1)
+
+
+def test_default_region_sampling_is_converged(geo):
+    """The search's region samples (``region_samples``, default 41) are a discretisation of the
+    curved patch besides its strips (``strips``, N_S = 20). On S1002/60E1 from the tread (0 mm) through
+    the two-point contact (5 mm) to the conformal flange root (6.25 mm), 30 and 80 um deep, with and
+    without yaw, the wheel's normal force with 41 samples is within 0.1 % of the wheel load of the
+    result with 121 (the most the layout holds), and that sampling error is below half the strips'
+    own (20 against 60 strips): the default sampling does not limit the model's accuracy.
+    (Measured when written: sampling at most 1.6e-4 of the load, at the flange root; strips 0.8e-3 to
+    3.1e-3; 15 samples would reach 6.8e-3.)"""
+    worst_s, worst_strips = [], []
+    for y in (0.0, 2e-3, 4e-3, 5e-3, 5.5e-3, 6e-3, 6.25e-3):
+        z0, roll, _ = geo.rest(y)
+        for dz in (3e-5, 8e-5):
+            for yaw in (0.0, 5e-3):
+                pose = (y, z0 - dz, roll, yaw)
+                f41 = _wheel_normal_forces(geo.evaluate(*pose, mp=_mp("curved_patch", restitution=1.0))[0])
+                f121 = _wheel_normal_forces(
+                    geo.evaluate(*pose, mp=_mp("curved_patch", restitution=1.0, region_samples=121))[0])
+                f60 = _wheel_normal_forces(
+                    geo.evaluate(*pose, mp=_mp("curved_patch", restitution=1.0, region_samples=121, strips=60))[0])
+                load = np.abs(f121[:, 1])
+                assert np.all(load > 1e3)  # both wheels loaded (8-115 kN here)
+                e_s = (np.abs(f41 - f121).max(axis=1) / load).max()
+                e_strips = (np.abs(f60 - f121).max(axis=1) / load).max()
+                assert e_s < 1e-3, (pose, e_s)
+                assert e_s < 0.5 * e_strips, (pose, e_s, e_strips)
+                worst_s.append(e_s)
+                worst_strips.append(e_strips)
+    assert max(worst_s) < 0.2 * min(worst_strips)
+
+
 # --- energy ------------------------------------------------------------------------------------
 G = 9.81
 M = 1500.0  # kg: a wheelset dropped flat (centred, no roll) onto the rails
