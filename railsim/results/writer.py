@@ -98,6 +98,7 @@ def _strip_template() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 _STRIP_TMPL, _STRIP_COLS, _STRIP_BYTES = _strip_template()
+_STRIP0 = np.asarray(L.STRIP0, dtype=np.int64)
 STRIP_RECORD_BYTES = _STRIP_TMPL.shape[0]
 
 
@@ -309,6 +310,10 @@ class RunWriter:
         self.n_steps = 0
         self.closed = False
         self._last_ns = 0
+        # first strip row, in the strips of a step seen as (-1, NSP), of each contact row
+        # r = (2 j + side) MAXC + slot (write_step)
+        r = np.arange(2 * len(self.wheelset_names) * L.MAXC)
+        self._strip_first = r // L.MAXC * L.NSTRIPS_WHEEL + _STRIP0[r % L.MAXC]
         comp = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                 "none": CompressionType.NONE, "": CompressionType.NONE}[compression]
         self._file = _DirectFile(self.path)
@@ -434,9 +439,20 @@ class RunWriter:
         crec[:, _CONTACT.byte_offsets[0]] = np.arange(rows.shape[0]) % L.MAXC  # slot
         crec = crec.tobytes()
         n = _CONTACT.size
-        active = (rows[:, L.ACTIVE] > 0.5).tolist()
-        nstrip = rows[:, L.NSTRIP].tolist()
+        act = rows[:, L.ACTIVE] > 0.5
+        active = act.tolist()
         stations = ws[:, 0].tolist()
+        if strips is not None:
+            # the strips of every active contact (its first n = NSTRIP rows from STRIP0[slot];
+            # NaN: none) encoded in one gather, then cut per contact: one call per step, not per
+            # contact
+            cnt = np.minimum(np.maximum(np.where(act, rows[:, L.NSTRIP], 0.0), 0.0), float(L.MAXSTRIP))
+            cnt = np.where(cnt == cnt, cnt, 0.0).astype(np.int64)  # NaN: none
+            end = np.cumsum(cnt)
+            idx = np.repeat(self._strip_first - (end - cnt), cnt) + np.arange(int(end[-1]))
+            blob = encode_strips(strips.reshape(-1, L.NSP)[idx]) if idx.size else b""
+            bend = (end * STRIP_RECORD_BYTES).tolist()
+            bcnt = cnt.tolist()
         for j in range(nw):
             for side in (0, 1):
                 parts = [ts, self._ct_head[j][side], b"\x21", struct.pack("<d", stations[j])]
@@ -445,11 +461,8 @@ class RunWriter:
                     if not active[r]:
                         continue
                     body = crec[r * n:(r + 1) * n]
-                    if strips is not None:
-                        ns_k = nstrip[r]
-                        ns_k = int(min(max(ns_k, 0.0), L.MAXSTRIP)) if ns_k == ns_k else 0
-                        if ns_k:
-                            body += encode_strips(strips[j, side, L.STRIP0[k]:L.STRIP0[k] + ns_k])
+                    if strips is not None and bcnt[r]:
+                        body += blob[bend[r] - bcnt[r] * STRIP_RECORD_BYTES:bend[r]]
                     parts += (b"\x2a", _varint(len(body)), body)
                 add(self._ct_ch[j][side], ns, b"".join(parts), ns, seq)
         self.n_steps += 1
